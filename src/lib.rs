@@ -16,6 +16,7 @@ pub mod go;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod report;
 pub mod scene;
 pub mod spectrum;
 pub mod study;

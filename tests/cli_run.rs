@@ -26,6 +26,7 @@ fn default_scene_writes_report_and_plots() {
         let meta = std::fs::metadata(out.join(file)).unwrap_or_else(|_| panic!("{file} missing"));
         assert!(meta.len() > 500, "{file} is too small");
     }
+    // the numbers themselves are tested as library calls in tests/scene_run.rs
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(
         md.contains("96.50°"),
@@ -34,57 +35,14 @@ fn default_scene_writes_report_and_plots() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert!(json["elapsed_s"].as_f64().unwrap() >= 0.0);
-    assert!(json["model"].as_str().unwrap().contains("water-iapws"));
-    let lights = json["lights"].as_array().unwrap();
-    assert_eq!(lights.len(), 2);
-    let red = &lights[0];
-    assert_eq!(red["name"], "red");
-    let bow2 = red["rainbows"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["p"] == 2)
-        .unwrap();
-    assert!((bow2["theta_deg"].as_f64().unwrap() - 137.74).abs() < 0.01);
-    // At 95° the paper sees only p = 0 (p = 3 lies inside its spot); at 145° p = 2 has appeared.
-    let sweep = red["sweep"].as_array().unwrap();
-    let at = |theta: f64| {
-        sweep
-            .iter()
-            .find(|s| s["theta_deg"].as_f64() == Some(theta))
-            .unwrap()["visible_orders"]
+    assert_eq!(json["lights"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        json["lights"][0]["wave"]["panels"]
             .as_array()
             .unwrap()
-            .iter()
-            .map(|v| v.as_u64().unwrap())
-            .collect::<Vec<_>>()
-    };
-    assert!(at(95.0).contains(&0) && !at(95.0).contains(&2));
-    assert!(at(145.0).contains(&2));
-    // Wave optics at the light's azimuth (95°) and at the optimal azimuth: the brightest peak of
-    // the image is the p = 0 glare point near w = cos(θ0/2) (paper Fig. 18a).
-    let panels = red["wave"]["panels"].as_array().unwrap();
-    assert_eq!(panels.len(), 2);
-    for panel in panels {
-        let theta0 = panel["theta0_deg"].as_f64().unwrap();
-        let brightest = panel["peaks"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .max_by(|a, b| {
-                a["intensity"]
-                    .as_f64()
-                    .partial_cmp(&b["intensity"].as_f64())
-                    .unwrap()
-            })
-            .unwrap();
-        assert_eq!(brightest["p"], 0, "θ0 = {theta0}");
-        let w0 = (theta0.to_radians() / 2.0).cos();
-        assert!(
-            (brightest["w"].as_f64().unwrap() - w0).abs() < 0.03,
-            "θ0 = {theta0}"
-        );
-    }
+            .len(),
+        2
+    );
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! Shared CLI pieces: medium arguments, angle lists, complex numbers, JSON output, atomic writes.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use clap::Args;
 use glare::medium::{self, RelativeIndexValue};
 use glare::GlareError;
@@ -187,22 +187,13 @@ pub fn parse_angles(field: &str, text: &str) -> Result<Vec<f64>> {
 
 /// start, start+step, … up to stop (stop included when within 1e-9 of a grid point).
 pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
-    if !(start.is_finite() && stop.is_finite() && step.is_finite()) || step <= 0.0 || stop < start {
-        bail!(GlareError::invalid(
-            field,
-            format!("{start}:{stop}:{step}"),
-            "start ≤ stop and step > 0",
-        ));
-    }
-    let count = ((stop - start) / step + 1e-9).floor() as usize + 1;
-    if count > 10_000_000 {
-        bail!(GlareError::invalid(
-            field,
-            count,
-            "at most 10,000,000 points"
-        ));
-    }
-    Ok((0..count).map(|i| start + i as f64 * step).collect())
+    Ok(glare::scene::limits::grid(
+        field,
+        start,
+        stop,
+        step,
+        glare::scene::limits::MAX_GRID_POINTS,
+    )?)
 }
 
 /// Prints one JSON object on stdout. Refuses NaN/∞ anywhere (serde_json would write null).
@@ -234,22 +225,7 @@ pub fn complex_json(field: &str, z: Complex64) -> Result<Value> {
 
 /// Writes a file through a temporary sibling and a rename, so no half-written file is left.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Some(d) = dir {
-        std::fs::create_dir_all(d)
-            .with_context(|| format!("creating directory {}", d.display()))?;
-    }
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| GlareError::invalid("output path", path.display(), "a file path"))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp-{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming to {}", path.display()))?;
-    Ok(())
+    Ok(glare::report::write_atomic(path, bytes)?)
 }
 
 /// Wall-clock timer for `elapsed_s`.

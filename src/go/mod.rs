@@ -41,9 +41,11 @@
 //! At θ = 0° and 180° the glare points form rings (the problem is axisymmetric); they are
 //! reported once, with q = +1.
 
+mod dispersion;
 mod fresnel;
 mod geometry;
 
+pub use dispersion::{band_spread, rainbow_against_wavelength, BandRainbow, BandSpread};
 pub use fresnel::Fresnel;
 
 use crate::error::{require_finite, require_in_range, Result};

@@ -1,9 +1,16 @@
 //! Scenes: the rig a job computes for — droplet, surrounding medium, lateral lights, backlight,
 //! camera — read from TOML or taken from the built-in default (the paper's rig, section 2.2).
 //!
-//! A scene says what it wants; validation happens here, once, with errors that name the field.
+//! A scene says what it wants; validation happens here, once, with errors that name the field
+//! (the limits of each quantity live in [`limits`], shared with study and sweep files and the
+//! CLI). [`Media`] resolves the index models of a scene once for every temperature it needs.
 
-use crate::error::{require_in_range, require_positive, GlareError, Result};
+pub mod limits;
+mod media;
+
+pub use media::{check_model_name, Media};
+
+use crate::error::{GlareError, Result};
 use serde::{Deserialize, Serialize};
 
 /// The particle: a drop (or a bubble, with `medium = "air"` and a liquid surrounding).
@@ -59,6 +66,36 @@ pub struct StudySettings {
     pub visibility_threshold: f64,
 }
 
+/// What a scene asks to be computed. GO glare points are cheap and always computed; the
+/// wave-optics images (Mie + Debye orders through the lens) and the plots only when asked.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Glare points per order (GO) in the report.
+    #[serde(default = "yes")]
+    pub glare_points: bool,
+    /// Wave-optics glare-point images (Lorenz–Mie and Debye orders, paper Eq. 4).
+    #[serde(default = "yes")]
+    pub images: bool,
+    /// PNG plots beside the report.
+    #[serde(default = "yes")]
+    pub plots: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs {
+            glare_points: true,
+            images: true,
+            plots: true,
+        }
+    }
+}
+
 /// A whole scene.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -75,6 +112,9 @@ pub struct Scene {
     pub backlight: Light,
     pub camera: Camera,
     pub study: StudySettings,
+    /// What to compute (default: everything).
+    #[serde(default)]
+    pub outputs: Outputs,
 }
 
 impl Scene {
@@ -122,6 +162,7 @@ impl Scene {
                 pmax: 10,
                 visibility_threshold: 1e-3,
             },
+            outputs: Outputs::default(),
         }
     }
 
@@ -149,8 +190,10 @@ impl Scene {
 
     /// Checks every field against its documented domain.
     pub fn validate(&self) -> Result<()> {
-        require_positive("droplet.diameter_mm", self.droplet.diameter_mm)?;
-        require_in_range("temperature_c", self.temperature_c, -50.0, 500.0)?;
+        limits::diameter_mm("droplet.diameter_mm", self.droplet.diameter_mm)?;
+        limits::temperature_c("temperature_c", self.temperature_c)?;
+        check_model_name(&self.droplet.medium, self.temperature_c)?;
+        check_model_name(&self.surrounding, self.temperature_c)?;
         if self.lights.is_empty() {
             return Err(GlareError::invalid(
                 "lights",
@@ -166,41 +209,24 @@ impl Scene {
                     format!("backlight.{f}")
                 }
             };
-            require_positive(&field("peak_nm"), light.peak_nm)?;
-            require_positive(&field("fwhm_nm"), light.fwhm_nm)?;
-            require_in_range(&field("azimuth_deg"), light.azimuth_deg, 0.0, 180.0)?;
-            require_in_range(&field("elevation_deg"), light.elevation_deg, -90.0, 90.0)?;
+            limits::wavelength_nm(&field("peak_nm"), light.peak_nm)?;
+            limits::fwhm_nm(&field("fwhm_nm"), light.fwhm_nm)?;
+            limits::azimuth_deg(&field("azimuth_deg"), light.azimuth_deg)?;
+            limits::elevation_deg(&field("elevation_deg"), light.elevation_deg)?;
         }
-        let half = self.camera.half_aperture_deg;
-        if !(half.is_finite() && half > 0.0 && half < 90.0) {
-            return Err(GlareError::invalid(
-                "camera.half_aperture_deg",
-                half,
-                "an angle in (0, 90) degrees",
-            ));
-        }
+        limits::half_aperture_deg("camera.half_aperture_deg", self.camera.half_aperture_deg)?;
         for (i, &t) in self.study.theta_sweep_deg.iter().enumerate() {
-            require_in_range(&format!("study.theta_sweep_deg[{i}]"), t, 0.0, 180.0)?;
+            limits::azimuth_deg(&format!("study.theta_sweep_deg[{i}]"), t)?;
         }
         let [start, stop, step] = self.study.map_theta_deg;
-        require_in_range("study.map_theta_deg[0]", start, 0.0, 180.0)?;
-        require_in_range("study.map_theta_deg[1]", stop, start, 180.0)?;
-        require_in_range("study.map_theta_deg[2]", step, 1e-3, 180.0)?;
-        if self.study.pmax > 200 {
-            return Err(GlareError::invalid(
-                "study.pmax",
-                self.study.pmax,
-                "0..=200",
-            ));
-        }
-        let t = self.study.visibility_threshold;
-        if !(t.is_finite() && t > 0.0 && t <= 1.0) {
-            return Err(GlareError::invalid(
-                "study.visibility_threshold",
-                t,
-                "a number in (0, 1]",
-            ));
-        }
+        limits::azimuth_deg("study.map_theta_deg[0]", start)?;
+        crate::error::require_in_range("study.map_theta_deg[1]", stop, start, 180.0)?;
+        crate::error::require_in_range("study.map_theta_deg[2]", step, 1e-3, 180.0)?;
+        limits::go_pmax("study.pmax", self.study.pmax)?;
+        limits::visibility_threshold(
+            "study.visibility_threshold",
+            self.study.visibility_threshold,
+        )?;
         Ok(())
     }
 }

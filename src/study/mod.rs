@@ -13,9 +13,11 @@
 //! result out as plot panels. Nothing here reads or writes files.
 
 mod figure;
+pub mod scene;
 mod spec;
 
 pub use figure::figures;
+pub use scene::{run_scene, AngleGlarePoints, LightResult, SceneResult};
 pub use spec::{PanelSpec, StudyFile, WGridSpec, MAX_PANELS, MAX_STUDY_ORDER};
 
 use crate::debye::Component;
@@ -25,8 +27,8 @@ use crate::glare::{
     PeakCriteria,
 };
 use crate::go::{self, GoOptions};
-use crate::medium;
 use crate::mie::TermRule;
+use crate::scene::Media;
 use crate::units::size_parameter;
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -189,12 +191,17 @@ impl PanelResult {
     }
 }
 
-/// Computes every panel of `study`.
+/// Computes every panel of `study` (its media resolved here, once).
 pub fn run_study(study: &StudyFile) -> Result<StudyResult> {
     study.validate()?;
-    let particle = medium::model_by_name(&study.medium, study.temperature_c)?;
-    let surrounding = medium::model_by_name(&study.surrounding, study.temperature_c)?;
-    let rel = medium::relative_index(particle.as_ref(), surrounding.as_ref(), study.wavelength_nm)?;
+    let media = Media::resolve(&study.medium, &study.surrounding, &[study.temperature_c])?;
+    run_study_with(study, &media)
+}
+
+/// Computes every panel of `study` with media already resolved at its temperature.
+pub fn run_study_with(study: &StudyFile, media: &Media) -> Result<StudyResult> {
+    study.validate()?;
+    let rel = media.relative_index(study.temperature_c, study.wavelength_nm)?;
     let x = size_parameter(study.diameter_mm, study.wavelength_nm, rel.n_surrounding.re)?;
     let m = rel.m_relative;
     let mie = MieAmplitudes::new(x, m, TermRule::default())?;

@@ -1,6 +1,7 @@
 //! The study file (TOML): what a figure shows, with the paper rig as defaults.
 
-use crate::error::{require_positive, GlareError, Result};
+use crate::error::{GlareError, Result};
+use crate::scene::limits;
 use serde::Deserialize;
 
 /// Highest Debye order a study may image (the per-order images cost one quadrature each).
@@ -177,21 +178,7 @@ fn default_decades() -> f64 {
 }
 
 fn check_orders(field: &str, orders: &[usize], allow_empty: bool) -> Result<()> {
-    if orders.is_empty() && !allow_empty {
-        return Err(GlareError::invalid(
-            field,
-            "[]",
-            "at least one Debye order, e.g. [0, 1, 2, 3]",
-        ));
-    }
-    if let Some(p) = orders.iter().find(|&&p| p > MAX_STUDY_ORDER) {
-        return Err(GlareError::invalid(
-            field,
-            p,
-            format!("Debye orders 0 ≤ p ≤ {MAX_STUDY_ORDER}"),
-        ));
-    }
-    Ok(())
+    crate::scene::limits::image_orders(field, orders, allow_empty)
 }
 
 impl StudyFile {
@@ -261,21 +248,13 @@ impl StudyFile {
                 "1–100 characters of A–Z a–z 0–9 _ - . (a file base name), not starting with '.'",
             ));
         }
-        require_positive("diameter_mm", self.diameter_mm)?;
-        require_positive("wavelength_nm", self.wavelength_nm)?;
-        crate::error::require_in_range("temperature_c", self.temperature_c, -50.0, 400.0)?;
-        crate::medium::model_by_name(&self.medium, self.temperature_c)?;
-        crate::medium::model_by_name(&self.surrounding, self.temperature_c)?;
-        if !(self.half_aperture_deg.is_finite()
-            && self.half_aperture_deg > 0.0
-            && self.half_aperture_deg < 90.0)
-        {
-            return Err(GlareError::invalid(
-                "half_aperture_deg",
-                self.half_aperture_deg,
-                "an angle in (0, 90) degrees",
-            ));
-        }
+        // the media are resolved (and a csv: table read) once, by the run, not here
+        limits::diameter_mm("diameter_mm", self.diameter_mm)?;
+        limits::wavelength_nm("wavelength_nm", self.wavelength_nm)?;
+        limits::temperature_c("temperature_c", self.temperature_c)?;
+        crate::scene::check_model_name(&self.medium, self.temperature_c)?;
+        crate::scene::check_model_name(&self.surrounding, self.temperature_c)?;
+        limits::half_aperture_deg("half_aperture_deg", self.half_aperture_deg)?;
         check_orders("orders", &self.orders, true)?;
         check_orders("attribution_orders", &self.attribution_orders, true)?;
         if self.orders.is_empty() && self.attribution_orders.is_empty() {
@@ -307,16 +286,7 @@ impl StudyFile {
                 "a distance in w ≥ 0",
             ));
         }
-        if !(self.visibility_threshold.is_finite()
-            && self.visibility_threshold > 0.0
-            && self.visibility_threshold <= 1.0)
-        {
-            return Err(GlareError::invalid(
-                "visibility_threshold",
-                self.visibility_threshold,
-                "a relative intensity in (0, 1]",
-            ));
-        }
+        limits::visibility_threshold("visibility_threshold", self.visibility_threshold)?;
         if !(1..=8).contains(&self.columns) {
             return Err(GlareError::invalid(
                 "columns",
@@ -356,12 +326,7 @@ impl StudyFile {
             ));
         }
         for (i, p) in self.panel.iter().enumerate() {
-            crate::error::require_in_range(
-                &format!("panel[{i}].theta0_deg"),
-                p.theta0_deg,
-                0.0,
-                180.0,
-            )?;
+            limits::azimuth_deg(&format!("panel[{i}].theta0_deg"), p.theta0_deg)?;
             if let Some(orders) = &p.orders {
                 check_orders(&format!("panel[{i}].orders"), orders, true)?;
             }
