@@ -4,6 +4,7 @@
 //! A scene says what it wants; validation happens here, once, with errors that name the field.
 
 use crate::error::{require_in_range, require_positive, GlareError, Result};
+use crate::geometry::{LightPosition, PinholeCamera, Side};
 use serde::{Deserialize, Serialize};
 
 /// The particle: a drop (or a bubble, with `medium = "air"` and a liquid surrounding).
@@ -31,18 +32,71 @@ pub struct Light {
     pub azimuth_deg: f64,
     #[serde(default)]
     pub elevation_deg: f64,
+    /// Side of the picture the light stands on, as the camera sees it: `right` (+u) or `left`.
+    #[serde(default)]
+    pub side: Side,
+}
+
+impl Light {
+    /// Where the light stands, as the rig geometry takes it.
+    pub fn position(&self) -> LightPosition {
+        LightPosition {
+            azimuth_deg: self.azimuth_deg,
+            elevation_deg: self.elevation_deg,
+            side: self.side,
+        }
+    }
 }
 
 fn default_fwhm() -> f64 {
     20.0
 }
 
-/// The camera lens as seen from the droplet.
+/// The camera: its lens as seen from the droplet (for wave-optics images) and its imaging
+/// geometry (for positions on the sensor). The defaults are the paper's Schneider-Kreuznach
+/// Apo-Componon 4.0/60 at f/4 and about 1:1 (a 15 mm pupil at 119.2 mm subtends ±3.6°) on a
+/// Photron Fastcam Mini WX (10 µm pixels), cropped to 1024 × 1024.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
     /// Half-aperture angle b/l of the lens seen from the droplet, degrees.
     pub half_aperture_deg: f64,
+    /// Lens (entrance pupil) to drop-centre distance, mm.
+    #[serde(default = "default_distance_mm")]
+    pub distance_mm: f64,
+    /// Focal length of the lens, mm (with the distance it fixes image distance and magnification).
+    #[serde(default = "default_focal_length_mm")]
+    pub focal_length_mm: f64,
+    /// Pixel pitch of the sensor, µm.
+    #[serde(default = "default_pixel_pitch_um")]
+    pub pixel_pitch_um: f64,
+    /// Frame size in pixels, [width, height].
+    #[serde(default = "default_frame_px")]
+    pub frame_px: [u32; 2],
+}
+
+fn default_distance_mm() -> f64 {
+    119.2
+}
+fn default_focal_length_mm() -> f64 {
+    60.0
+}
+fn default_pixel_pitch_um() -> f64 {
+    10.0
+}
+fn default_frame_px() -> [u32; 2] {
+    [1024, 1024]
+}
+
+impl Camera {
+    /// The pinhole model of this camera (paper Eq. 17), focused on the drop.
+    pub fn pinhole(&self) -> Result<PinholeCamera> {
+        PinholeCamera::focused(
+            self.distance_mm,
+            self.focal_length_mm,
+            self.pixel_pitch_um * 1e-3,
+        )
+    }
 }
 
 /// What the report sweeps.
@@ -97,6 +151,7 @@ impl Scene {
                     fwhm_nm: 17.0,
                     azimuth_deg: 95.0,
                     elevation_deg: 0.0,
+                    side: Side::Right,
                 },
                 Light {
                     name: "green".into(),
@@ -104,6 +159,7 @@ impl Scene {
                     fwhm_nm: 32.0,
                     azimuth_deg: 95.0,
                     elevation_deg: 0.0,
+                    side: Side::Right,
                 },
             ],
             backlight: Light {
@@ -112,9 +168,14 @@ impl Scene {
                 fwhm_nm: 20.0,
                 azimuth_deg: 0.0,
                 elevation_deg: 0.0,
+                side: Side::Right,
             },
             camera: Camera {
                 half_aperture_deg: 3.6,
+                distance_mm: default_distance_mm(),
+                focal_length_mm: default_focal_length_mm(),
+                pixel_pitch_um: default_pixel_pitch_um(),
+                frame_px: default_frame_px(),
             },
             study: StudySettings {
                 theta_sweep_deg: vec![95.0, 105.0, 115.0, 125.0, 135.0, 145.0],
@@ -159,17 +220,14 @@ impl Scene {
             ));
         }
         for (i, light) in self.lights.iter().chain([&self.backlight]).enumerate() {
-            let field = |f: &str| {
-                if i < self.lights.len() {
-                    format!("lights[{i}].{f}")
-                } else {
-                    format!("backlight.{f}")
-                }
+            let prefix = if i < self.lights.len() {
+                format!("lights[{i}]")
+            } else {
+                "backlight".to_string()
             };
-            require_positive(&field("peak_nm"), light.peak_nm)?;
-            require_positive(&field("fwhm_nm"), light.fwhm_nm)?;
-            require_in_range(&field("azimuth_deg"), light.azimuth_deg, 0.0, 180.0)?;
-            require_in_range(&field("elevation_deg"), light.elevation_deg, -90.0, 90.0)?;
+            require_positive(&format!("{prefix}.peak_nm"), light.peak_nm)?;
+            require_positive(&format!("{prefix}.fwhm_nm"), light.fwhm_nm)?;
+            light.position().validate(&prefix)?;
         }
         let half = self.camera.half_aperture_deg;
         if !(half.is_finite() && half > 0.0 && half < 90.0) {
@@ -177,6 +235,15 @@ impl Scene {
                 "camera.half_aperture_deg",
                 half,
                 "an angle in (0, 90) degrees",
+            ));
+        }
+        self.camera.pinhole()?;
+        let [width, height] = self.camera.frame_px;
+        if !(16..=65536).contains(&width) || !(16..=65536).contains(&height) {
+            return Err(GlareError::invalid(
+                "camera.frame_px",
+                format!("[{width}, {height}]"),
+                "a frame of 16…65536 pixels in each direction",
             ));
         }
         for (i, &t) in self.study.theta_sweep_deg.iter().enumerate() {
@@ -215,6 +282,36 @@ mod tests {
         scene.validate().unwrap();
         let back = Scene::from_toml(&scene.to_toml(), "default").unwrap();
         assert_eq!(scene, back);
+    }
+
+    #[test]
+    fn older_scene_files_without_side_or_camera_geometry_still_parse() {
+        let mut value: toml::Value = toml::from_str(&Scene::paper_rig().to_toml()).unwrap();
+        let table = value.as_table_mut().unwrap();
+        for light in table["lights"].as_array_mut().unwrap() {
+            light.as_table_mut().unwrap().remove("side");
+        }
+        table["backlight"].as_table_mut().unwrap().remove("side");
+        let camera = table["camera"].as_table_mut().unwrap();
+        for key in [
+            "distance_mm",
+            "focal_length_mm",
+            "pixel_pitch_um",
+            "frame_px",
+        ] {
+            camera.remove(key);
+        }
+        let text = toml::to_string(&value).unwrap();
+        assert!(!text.contains("side ="));
+        let scene = Scene::from_toml(&text, "old.toml").unwrap();
+        assert_eq!(scene, Scene::paper_rig());
+        let camera = scene.camera.pinhole().unwrap();
+        assert!((camera.magnification() - 60.0 / 59.2).abs() < 1e-12);
+        let text = Scene::paper_rig()
+            .to_toml()
+            .replacen("side = \"right\"", "side = \"up\"", 1);
+        let msg = Scene::from_toml(&text, "s.toml").unwrap_err().to_string();
+        assert!(msg.contains("s.toml") && msg.contains("up"), "{msg}");
     }
 
     #[test]
