@@ -1,4 +1,5 @@
-//! `glare orders --wave`: the per-order glare images next to the GO answer.
+//! `glare orders --wave` on the command line: JSON keys, table, errors. The physics of the
+//! comparison is tested as library calls in `orders_wave.rs`.
 
 use serde_json::Value;
 use std::process::Command;
@@ -24,15 +25,6 @@ fn wave_json(theta: &str) -> Value {
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     serde_json::from_slice(&o.stdout).unwrap()
-}
-
-fn order(v: &Value, p: u64) -> &Value {
-    v["wave"]["orders"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|o| o["p"] == p)
-        .unwrap()
 }
 
 #[test]
@@ -80,72 +72,6 @@ fn keeps_the_go_keys_and_adds_wave() {
             assert!(o["peak_intensity"].as_f64() <= orders[i - 1]["peak_intensity"].as_f64());
         }
     }
-}
-
-#[test]
-fn near_the_p2_rainbow_the_image_sees_what_go_at_theta_misses() {
-    // 135°: no p = 2 ray at θ (rainbow 137.7°), but the 3.6° window reaches 138.6°
-    let v = wave_json("135");
-    let gp = v["glare_points"].as_array().unwrap();
-    assert!(gp.iter().all(|g| g["p"] != 2));
-    let p2 = order(&v, 2);
-    assert_eq!(p2["visible"], true);
-    assert_eq!(p2["go_visible"], false);
-    assert_eq!(p2["rank"], 1);
-    let w = p2["peak_w"].as_f64().unwrap();
-    // near the p = 2 rainbow's w = −sqrt((4 − n²)/3) ≈ −0.86 (paper Fig. 9e: −0.92 measured)
-    assert!((-0.93..=-0.80).contains(&w), "{w}");
-    let diffs = v["wave"]["differences"].as_array().unwrap();
-    assert!(diffs
-        .iter()
-        .any(|d| d.as_str().unwrap().starts_with("p = 2:")));
-    // p = 1 is beyond its edge ray (82.6°) in both
-    assert_eq!(order(&v, 1)["visible"], false);
-    // p = 0 agrees: image peak near GO cos(θ/2)
-    let p0 = order(&v, 0);
-    assert_eq!(p0["go_visible"], true);
-    assert!((p0["peak_w"].as_f64().unwrap() - (67.5f64).to_radians().cos()).abs() < 0.03);
-    assert!(p0["difference"].is_null());
-}
-
-#[test]
-fn at_the_rainbows_go_fails_and_the_image_does_not() {
-    // 137.7°: 0.04° short of the IAPWS p = 2 rainbow (137.74°), GO has no p = 2 ray at all
-    let v = wave_json("137.7");
-    let p2 = order(&v, 2);
-    let rainbow = p2["rainbow_in_window_deg"].as_f64().unwrap();
-    assert!((rainbow - 137.7).abs() < 0.1);
-    assert_eq!(p2["visible"], true);
-    assert!(p2["difference"]
-        .as_str()
-        .unwrap()
-        .contains("rainbow at 137.7"));
-    // 129.4°: just inside the p = 3 rainbow (129.43°): GO intensity flagged divergent
-    let v = wave_json("129.4");
-    let p3 = order(&v, 3);
-    assert_eq!(p3["go_divergent"], true);
-    assert_eq!(p3["visible"], true);
-    let text = p3["difference"].as_str().unwrap();
-    assert!(text.contains("diverges"), "{text}");
-    assert!(p3["peak_intensity"].as_f64().unwrap().is_finite());
-}
-
-#[test]
-fn at_the_optimal_azimuth_p0_and_p3_coincide() {
-    let v = wave_json("96.5");
-    let visible: Vec<u64> = v["wave"]["visible_orders"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|p| p.as_u64().unwrap())
-        .collect();
-    assert_eq!(visible, vec![0, 3]);
-    let (w0, w3) = (
-        order(&v, 0)["peak_w"].as_f64().unwrap(),
-        order(&v, 3)["peak_w"].as_f64().unwrap(),
-    );
-    assert!((w0 - w3).abs() < 0.025, "{w0} {w3}");
-    assert!(v["wave"]["differences"].as_array().unwrap().is_empty());
 }
 
 #[test]

@@ -7,6 +7,7 @@
 
 pub mod figures;
 mod finite;
+pub mod orders;
 mod scene;
 
 pub use finite::first_non_finite;

@@ -1,0 +1,127 @@
+//! Tables of `glare orders`: GO glare points at one angle or over a range, and the wave answer.
+
+use crate::go::GlarePoint;
+use crate::study::orders::{OrdersOverRange, WaveComparison};
+use std::fmt::Write as _;
+
+/// The GO table at one angle.
+pub fn orders_table(theta: f64, m: f64, points: &[GlarePoint], model: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "θ = {theta}°, m = {m}");
+    let _ = writeln!(
+        out,
+        "{:>3} {:>3} {:>4} {:>9} {:>9} {:>9} {:>12} {:>12} {:>10} {:>7}",
+        "p", "q", "k", "w", "τ [°]", "τ' [°]", "I∥", "I⊥", "relative", "visible"
+    );
+    let fmt_opt = |v: Option<f64>, width: usize| match v {
+        Some(x) => format!("{x:>width$.4e}"),
+        None => format!("{:>width$}", "—"),
+    };
+    for g in points {
+        let tp = g
+            .tau_prime_deg
+            .map(|t| format!("{t:>9.4}"))
+            .unwrap_or_else(|| format!("{:>9}", "—"));
+        let rel = if g.divergent {
+            format!("{:>10}", "divergent")
+        } else {
+            fmt_opt(g.relative_intensity, 10)
+        };
+        let _ = writeln!(
+            out,
+            "{:>3} {:>3} {:>4} {:>9.5} {:>9.4} {} {} {} {} {:>7}",
+            g.p,
+            g.q,
+            g.k,
+            g.w,
+            g.tau_deg,
+            tp,
+            fmt_opt(g.intensity_par, 12),
+            fmt_opt(g.intensity_perp, 12),
+            rel,
+            if g.visible { "yes" } else { "no" }
+        );
+    }
+    let _ = writeln!(out, "model: {model}");
+    out
+}
+
+/// The visible points at each angle of a range.
+pub fn orders_range_table(range: &OrdersOverRange, model: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "m = {}  ({model})", range.m_relative);
+    let _ = writeln!(out, "{:>8}  visible glare points: p(w)", "θ [°]");
+    for r in &range.results {
+        let list: Vec<String> = r
+            .glare_points
+            .iter()
+            .filter(|g| g.visible)
+            .map(|g| {
+                format!(
+                    "{}({:+.3}{})",
+                    g.p,
+                    g.w,
+                    if g.divergent { ", divergent" } else { "" }
+                )
+            })
+            .collect();
+        let _ = writeln!(out, "{:>8.3}  {}", r.theta_deg, list.join(" "));
+    }
+    out
+}
+
+/// The wave answer: orders ranked by image peak, GO beside them, and the differences.
+pub fn wave_table(wave: &WaveComparison) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "\nwave optics: glare image (paper Eq. 4) per Debye order, {} mm drop, x = {:.1}, b/l = {}°, window {:.2}…{:.2}°",
+        wave.diameter_mm, wave.x, wave.half_aperture_deg, wave.window_deg.0, wave.window_deg.1
+    );
+    let _ = writeln!(
+        out,
+        "{:>4} {:>3} {:>9} {:>12} {:>10} {:>7} {:>7}  {:<22} GO sweep of w over the window",
+        "rank", "p", "peak w", "peak |A|²", "relative", "visible", "GO vis", "GO w at θ"
+    );
+    for o in &wave.orders {
+        let go_w: Vec<String> = o.go_w.iter().map(|w| format!("{w:+.3}")).collect();
+        let sweep: Vec<String> = o
+            .go_sweep_ranges
+            .iter()
+            .map(|(a, b)| format!("{a:+.3}…{b:+.3}"))
+            .collect();
+        let _ = writeln!(
+            out,
+            "{:>4} {:>3} {:>+9.4} {:>12.4e} {:>10.3e} {:>7} {:>7}  {:<22} {}",
+            o.rank,
+            o.p,
+            o.peak_w,
+            o.peak_intensity,
+            o.relative_peak,
+            if o.visible { "yes" } else { "no" },
+            if o.go_visible { "yes" } else { "no" },
+            if go_w.is_empty() {
+                "—".to_string()
+            } else {
+                go_w.join(" ")
+            },
+            if sweep.is_empty() {
+                "none".to_string()
+            } else {
+                sweep.join(", ")
+            }
+        );
+    }
+    if wave.differences.is_empty() {
+        let _ = writeln!(
+            out,
+            "GO and wave optics agree on the visible orders and their positions."
+        );
+    } else {
+        let _ = writeln!(out, "where GO and wave optics differ:");
+        for d in &wave.differences {
+            let _ = writeln!(out, "  - {d}");
+        }
+    }
+    out
+}
