@@ -7,6 +7,7 @@
 
 pub mod figures;
 mod finite;
+pub mod image;
 pub mod orders;
 mod scene;
 

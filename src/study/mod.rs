@@ -13,6 +13,7 @@
 //! result out as plot panels. Nothing here reads or writes files.
 
 mod figure;
+pub mod image;
 pub mod orders;
 pub mod scene;
 mod spec;
