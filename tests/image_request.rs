@@ -76,12 +76,18 @@ fn over_the_red_led_the_orders_are_summed_incoherently() {
         .max_by(|a, b| a.intensity.total_cmp(&b.intensity))
         .unwrap();
     let (lo, hi) = (49.3f64.to_radians().cos(), 45.7f64.to_radians().cos());
-    assert!(top.w > lo - 0.01 && top.w < hi + 0.01 && top.p == Some(0), "{top:?}");
+    assert!(
+        top.w > lo - 0.01 && top.w < hi + 0.01 && top.p == Some(0),
+        "{top:?}"
+    );
     // a spectrum needs a drop, not just x and m
     req.sphere = ImageSphere::Given {
         x: 100.0,
         m: num_complex::Complex64::new(1.33, 0.0),
         description: "given".into(),
     };
-    assert!(compute_image(&req).unwrap_err().to_string().contains("diameter"));
+    assert!(compute_image(&req)
+        .unwrap_err()
+        .to_string()
+        .contains("diameter"));
 }

@@ -1,4 +1,5 @@
-//! The `glare mie`, `glare convergence mie` and `glare bench mie` commands, run as a user would.
+//! The `glare mie` and `glare bench mie` commands, run as a user would (the convergence study
+//! is tested as library calls in tests/convergence.rs).
 
 use serde_json::Value;
 use std::process::Command;
@@ -129,40 +130,6 @@ fn mie_bad_input_exits_2_with_one_line() {
         assert_eq!(stderr.trim().lines().count(), 1, "{args:?}: {stderr}");
         assert!(stderr.starts_with("error:"), "{stderr}");
     }
-}
-
-#[test]
-fn convergence_json_marks_wiscombe_and_reaches_rounding() {
-    let dir = tempfile::tempdir().unwrap();
-    let png = dir.path().join("c.png");
-    let (code, stdout, stderr) = glare(&[
-        "convergence",
-        "mie",
-        "--x",
-        "200",
-        "--m",
-        "1.33",
-        "--points",
-        "12",
-        "--json",
-        "--plot",
-        png.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 0, "{stderr}");
-    let v: Value = serde_json::from_str(&stdout).unwrap();
-    let wiscombe = v["wiscombe_terms"].as_u64().unwrap();
-    let default = v["default_terms"].as_u64().unwrap();
-    assert_eq!(wiscombe as usize, glare::mie::wiscombe_terms(200.0));
-    let points = v["points"].as_array().unwrap();
-    let at = |n: u64| {
-        points
-            .iter()
-            .find(|p| p["terms"].as_u64() == Some(n))
-            .unwrap()
-    };
-    assert!(at(wiscombe)["error_pointwise"].as_f64().unwrap() > 1e-10);
-    assert!(at(default)["error_s1"].as_f64().unwrap() < 1e-15);
-    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 }
 
 #[test]

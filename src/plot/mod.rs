@@ -7,6 +7,7 @@
 //! one code path for linear and log figures, and non-positive values are simply left out.
 
 use crate::error::{GlareError, Result};
+use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -302,13 +303,136 @@ fn resolve_range(
     }
 }
 
+/// Axis ticks in plot space: (labelled, light grid lines). Log axes (plot space = log10) get
+/// ticks at whole decades (every n-th decade when there are many), with 2…9 × 10^k as light
+/// lines; an axis spanning less than two decades gets 1-2-5 ticks. Linear axes get 1-2-5 steps.
+fn axis_ticks(lo: f64, hi: f64, log: bool) -> (Vec<f64>, Vec<f64>) {
+    let inside = |v: &f64| *v >= lo - 1e-9 * (hi - lo).abs() && *v <= hi + 1e-9 * (hi - lo).abs();
+    if log {
+        let (k0, k1) = (lo.ceil() as i64, hi.floor() as i64);
+        let decades = k1 - k0 + 1;
+        if decades >= 2 {
+            let stride = ((decades as f64) / 8.0).ceil().max(1.0) as i64;
+            let major: Vec<f64> = (k0..=k1)
+                .filter(|k| k.rem_euclid(stride) == 0)
+                .map(|k| k as f64)
+                .collect();
+            let minor: Vec<f64> = if stride == 1 && decades <= 7 {
+                (k0 - 1..=k1)
+                    .flat_map(|k| (2..=9).map(move |m| k as f64 + (m as f64).log10()))
+                    .filter(inside)
+                    .collect()
+            } else {
+                (k0..=k1).map(|k| k as f64).collect()
+            };
+            return (major, minor);
+        }
+        // 1-2-5 ticks, or every mantissa 1…9 when that leaves fewer than three
+        let with = |mantissas: &'static [f64]| -> Vec<f64> {
+            (lo.floor() as i64..=hi.ceil() as i64)
+                .flat_map(|k| mantissas.iter().map(move |m| k as f64 + m.log10()))
+                .filter(inside)
+                .collect()
+        };
+        let mut major = with(&[1.0, 2.0, 5.0]);
+        if major.len() < 3 {
+            major = with(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]);
+        }
+        let minor: Vec<f64> = (lo.floor() as i64..=hi.ceil() as i64)
+            .flat_map(|k| (1..=9).map(move |m| k as f64 + (m as f64).log10()))
+            .filter(inside)
+            .collect();
+        return (major, minor);
+    }
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return (vec![lo], Vec::new());
+    }
+    // the 1-2-5 step giving 4…9 ticks
+    let raw = span / 8.0;
+    let decade = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * decade)
+        .find(|s| span / s <= 8.0)
+        .unwrap_or(10.0 * decade);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    let major: Vec<f64> = (first..=last).map(|i| i as f64 * step).collect();
+    let minor: Vec<f64> = ((lo / (step / 5.0)).ceil() as i64..=(hi / (step / 5.0)).floor() as i64)
+        .map(|i| i as f64 * step / 5.0)
+        .collect();
+    (major, minor)
+}
+
+/// A linear f64 axis (plot space) with the ticks of [`axis_ticks`]: bold points are labelled,
+/// light points are minor grid lines.
+struct TickedAxis {
+    range: std::ops::Range<f64>,
+    major: Vec<f64>,
+    minor: Vec<f64>,
+}
+
+impl Ranged for TickedAxis {
+    type FormatOption = NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let span = self.range.end - self.range.start;
+        let t = (value - self.range.start) / span;
+        limit.0 + (t * f64::from(limit.1 - limit.0)).round() as i32
+    }
+
+    fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.minor.clone()
+        } else {
+            self.major.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.range.clone()
+    }
+}
+
+impl ValueFormatter<f64> for TickedAxis {
+    fn format(value: &f64) -> String {
+        format!("{value}")
+    }
+}
+
+fn ticked(lo: f64, hi: f64, log: bool) -> TickedAxis {
+    let (major, minor) = axis_ticks(lo, hi, log);
+    TickedAxis {
+        range: lo..hi,
+        major,
+        minor,
+    }
+}
+
 fn tick_label(v: f64, log: bool, span: f64) -> String {
     if log {
-        let r = v.round();
-        if (v - r).abs() < 1e-6 {
-            format!("1e{}", r as i64)
+        let k = v.floor();
+        let mantissa = 10f64.powf(v - k);
+        let (mantissa, k) = if mantissa > 9.9999 {
+            (1.0, k + 1.0)
         } else {
-            format!("{:.2e}", 10f64.powf(v))
+            (mantissa, k)
+        };
+        let m = if (mantissa - mantissa.round()).abs() < 1e-3 {
+            format!("{}", mantissa.round())
+        } else {
+            format!("{mantissa:.1}")
+        };
+        let k = k as i64;
+        if (-2..=3).contains(&k) {
+            // plain numbers near 1: 0.01 … 5000
+            let value = mantissa * 10f64.powi(k as i32);
+            let digits = (-k).max(0) as usize + usize::from(m.contains('.'));
+            format!("{value:.digits$}")
+        } else {
+            format!("{m}e{k}")
         }
     } else if v.abs() <= 1e-9 * span {
         // A tick at 0 computed as 2.2e-16 by the axis arithmetic.
@@ -342,14 +466,25 @@ where
     let (w, _) = area.dim_in_pixel();
     let title_size = (w as f64 / 45.0).clamp(14.0, 26.0) as u32;
     let label_size = (w as f64 / 60.0).clamp(12.0, 20.0) as u32;
+    let (log_x, log_y) = (fig.log_x, fig.log_y);
+    let (x_axis, y_axis) = (ticked(xr.0, xr.1, log_x), ticked(yr.0, yr.1, log_y));
+    // The y label area holds the widest tick label plus the rotated axis title beside it, so
+    // neither overlaps the other (≈ 0.6 em per character of DejaVu Sans).
+    let widest = y_axis
+        .major
+        .iter()
+        .map(|v| tick_label(*v, log_y, yr.1 - yr.0).chars().count())
+        .max()
+        .unwrap_or(1) as f64;
+    let y_area = (label_size as f64 * (0.62 * widest + 2.6)).ceil() as u32;
+    let x_area = (label_size as f64 * 3.2).ceil() as u32;
     let mut chart = ChartBuilder::on(area)
         .caption(&fig.title, (FONT, title_size))
         .margin(12)
-        .x_label_area_size(label_size * 3)
-        .y_label_area_size(label_size * 4)
-        .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x_axis, y_axis)
         .map_err(plot_error)?;
-    let (log_x, log_y) = (fig.log_x, fig.log_y);
     chart
         .configure_mesh()
         .x_desc(fig.x_label.as_str())
@@ -501,6 +636,37 @@ mod tests {
         assert_eq!(&png[1..4], b"PNG");
         let svg = String::from_utf8(render(&sample(), ImageFormat::Svg).unwrap()).unwrap();
         assert!(svg.contains("<svg") && svg.contains("rainbow"));
+    }
+
+    #[test]
+    fn log_axes_tick_at_whole_decades_with_readable_labels() {
+        // 1e-14 … 1: a tick every 2 decades, no 1.58e-1-like labels
+        let (major, _) = axis_ticks(-14.2, 0.3, true);
+        assert!(major.iter().all(|v| v.fract() == 0.0), "{major:?}");
+        assert!(major.len() >= 5 && major.len() <= 9, "{major:?}");
+        // 1e-3 … 1e1: every decade, 2…9 × 10^k as light lines
+        let (major, minor) = axis_ticks(-3.0, 1.0, true);
+        assert_eq!(major, vec![-3.0, -2.0, -1.0, 0.0, 1.0]);
+        assert!(minor.contains(&2f64.log10()));
+        // less than two decades: 1-2-5
+        let (major, _) = axis_ticks(-1.2, -0.2, true);
+        let labels: Vec<String> = major.iter().map(|v| tick_label(*v, true, 1.0)).collect();
+        assert_eq!(labels, vec!["0.1", "0.2", "0.5"]);
+        let (major, _) = axis_ticks(0.03f64.log10(), 0.09f64.log10(), true);
+        let labels: Vec<String> = major.iter().map(|v| tick_label(*v, true, 0.5)).collect();
+        assert_eq!(labels[0], "0.03");
+        assert_eq!(labels.len(), 7);
+        assert_eq!(tick_label(-6.0, true, 10.0), "1e-6");
+        assert_eq!(tick_label(0.0, true, 10.0), "1");
+        assert_eq!(tick_label(-2.0, true, 10.0), "0.01");
+        assert_eq!(tick_label(3.0, true, 10.0), "1000");
+        assert_eq!(tick_label(5f64.log10() + 4.0, true, 10.0), "5e4");
+        // linear: 1-2-5 steps
+        let (major, _) = axis_ticks(0.0, 5.0, false);
+        assert_eq!(major, vec![0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+        let (major, _) = axis_ticks(80.0, 172.8, false);
+        assert_eq!(major.first(), Some(&80.0));
+        assert!(major.len() <= 10);
     }
 
     #[test]

@@ -5,6 +5,7 @@
 //! only lays them out. It builds bytes; [`write_atomic`] is the one way the library writes a
 //! file (temporary sibling + rename, so an interrupted run never leaves a half-written file).
 
+pub mod convergence;
 pub mod figures;
 mod finite;
 pub mod image;

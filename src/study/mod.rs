@@ -12,6 +12,7 @@
 //! over panels, the Mie and Debye coefficients shared by all of them); [`figures`] lays the
 //! result out as plot panels. Nothing here reads or writes files.
 
+pub mod convergence;
 mod figure;
 pub mod image;
 pub mod orders;
