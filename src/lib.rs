@@ -10,6 +10,7 @@
 pub mod error;
 pub mod units;
 
+pub mod airy;
 pub mod debye;
 pub mod glare;
 pub mod go;
