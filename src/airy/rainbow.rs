@@ -47,6 +47,10 @@ use std::f64::consts::PI;
 pub const X_MIN: f64 = 10.0;
 pub const X_MAX: f64 = 1e8;
 
+/// Smallest ν sin θ_r = x b_r sin θ_r and distance (in z) from the bow to the axis accepted.
+const AXIS_MIN_NU_SIN: f64 = 30.0;
+const AXIS_MIN_Z: f64 = 5.0;
+
 /// κ z² at which the corrected expansion stops being the better reference (see z_switch).
 const Z_SWITCH_FIT: f64 = 0.45;
 
@@ -169,6 +173,23 @@ impl AiryRainbow {
         let b = deg_to_rad(rainbow.tau_deg).cos();
         let [_, c, d, e] = deviation_derivatives(p, m, b);
         let scale = (2.0 * x * x / c.abs()).cbrt();
+        // The Legendre asymptotics behind the Airy form need ν sin θ ≫ 1 (ν = x b_r), and the
+        // bow must not reach the axis (0°/180°: glory or forward focus, Nussenzveig 1992 ch. 9).
+        let theta_r = deg_to_rad(rainbow.theta_deg);
+        let axis_distance = theta_r.min(PI - theta_r);
+        if x * b * theta_r.sin() < AXIS_MIN_NU_SIN || axis_distance * scale < AXIS_MIN_Z {
+            return Err(GlareError::invalid(
+                "rainbow",
+                format!("p = {p}, m = {m}, x = {x}: θ_r = {:.4}°", rainbow.theta_deg),
+                format!(
+                    "a bow away from the axis: Airy theory needs x·b_r·sin θ_r ≥ \
+                     {AXIS_MIN_NU_SIN} and {AXIS_MIN_Z} Airy units between the bow and \
+                     0°/180° (here {:.1} and {:.1}); use the Debye term",
+                    x * b * theta_r.sin(),
+                    axis_distance * scale
+                ),
+            ));
+        }
         let alpha = (2.0 / (x * c.abs())).cbrt();
         let g = |pol| {
             // Central differences on a closed form (smooth at b_r): errors ~h² ≈ 1e-8 relative.
