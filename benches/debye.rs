@@ -49,8 +49,9 @@ fn old_per_component(d: &DebyeCoefficients, comps: &[Component], mu: &[f64]) -> 
     comps
         .iter()
         .map(|comp| {
-            let (a, b): (Vec<Complex64>, Vec<Complex64>) =
-                (1..=d.terms()).map(|n| d.coefficient(comp, n)).unzip();
+            let (a, b): (Vec<Complex64>, Vec<Complex64>) = (1..=d.terms())
+                .map(|n| d.coefficient(comp, n).unwrap())
+                .unzip();
             mie::amplitude_sums(&a, &b, mu).len()
         })
         .sum()
@@ -64,7 +65,7 @@ fn bench(c: &mut Criterion) {
         mu,
         comps,
     } = case();
-    let (x, m, terms) = (mie_c.x, mie_c.m, mie_c.terms());
+    let (x, m, terms) = (mie_c.x(), mie_c.m(), mie_c.terms());
     let mut group = c.benchmark_group("debye");
     group.sample_size(10);
     group.bench_function("coefficients_x9942_all_n", |b| {

@@ -40,13 +40,13 @@ fn report() {
     let img = glare_image(&s, &src).unwrap();
     // converged reference: 4× the panels
     let mut r = s.clone();
-    r.fixed_panels = Some(img.panels * 4);
+    r.fixed_panels = Some(img.panels() * 4);
     let reference = glare_image(&r, &src).unwrap();
-    let peak = reference.intensity.iter().fold(0.0f64, |m, v| m.max(*v));
+    let peak = reference.intensity().iter().fold(0.0f64, |m, v| m.max(*v));
     let err = img
-        .intensity
+        .intensity()
         .iter()
-        .zip(&reference.intensity)
+        .zip(reference.intensity())
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
         / peak;
     let t = std::time::Instant::now();
@@ -59,11 +59,11 @@ fn report() {
          {} panels × {}), error estimate {:.2e} of peak, true error vs 4× panels {:.2e}, \
          {:.2} ms per image (mean of {n})",
         s.w.len(),
-        img.amplitude_evaluations,
-        img.quadrature_points,
-        img.panels,
-        img.panel_order,
-        img.relative_error_estimate,
+        img.amplitude_evaluations(),
+        img.quadrature_points(),
+        img.panels(),
+        img.panel_order(),
+        img.relative_error_estimate(),
         err,
         t.elapsed().as_secs_f64() * 1e3 / n as f64
     );
@@ -88,7 +88,7 @@ fn mie_report_and_bench(c: &mut Criterion) {
     let mie_s = t.elapsed().as_secs_f64() / n as f64;
     // per-order Debye images p = 0..7 (+ everything beyond), each to 1e-6 of the total's peak
     let coef = mie::coefficients(x, m, TermRule::default()).unwrap();
-    let peak = img.intensity.iter().fold(0.0f64, |a, v| a.max(*v));
+    let peak = img.intensity().iter().fold(0.0f64, |a, v| a.max(*v));
     let mut order_setup = s.clone();
     order_setup.reference_intensity = Some(peak);
     // all eight orders from one pass of the shared Debye kernel per node set
@@ -98,7 +98,7 @@ fn mie_report_and_bench(c: &mut Criterion) {
         for k in 0..=7 {
             evaluations += glare_image(&order_setup, &shared.view(k).unwrap())
                 .unwrap()
-                .amplitude_evaluations;
+                .amplitude_evaluations();
         }
         evaluations
     };
@@ -109,11 +109,11 @@ fn mie_report_and_bench(c: &mut Criterion) {
         "Mie glare image x={x} θ0={THETA0_DEG}° 3.6° 1000 w tol 1e-6: {} Mie angles ({} panels × {}), \
          {:.1} ms per image incl. coefficients (mean of {n}), estimate {:.1e} of peak; \
          Debye p = 0..7 images: {order_evaluations} angles in total, {:.1} ms ({:.1}× the Mie image)",
-        img.amplitude_evaluations,
-        img.panels,
-        img.panel_order,
+        img.amplitude_evaluations(),
+        img.panels(),
+        img.panel_order(),
         mie_s * 1e3,
-        img.relative_error_estimate,
+        img.relative_error_estimate(),
         orders_s * 1e3,
         orders_s / mie_s
     );

@@ -33,6 +33,16 @@ pub enum GlareError {
     /// A computation that could not reach its tolerance.
     #[error("{what} did not converge: {detail}")]
     NoConvergence { what: String, detail: String },
+    /// A result that came out NaN or ±∞ (refused rather than written as a number or as null).
+    #[error("non-finite {field} = {value}: {detail}")]
+    NonFinite {
+        field: String,
+        value: String,
+        detail: String,
+    },
+    /// A plot that could not be drawn or encoded (not a file error: nothing was written).
+    #[error("plot {what}: {message}")]
+    Plot { what: String, message: String },
 }
 
 pub type Result<T> = std::result::Result<T, GlareError>;
@@ -48,6 +58,21 @@ impl GlareError {
             field: field.into(),
             value: value.to_string(),
             allowed: allowed.into(),
+        }
+    }
+}
+
+impl GlareError {
+    /// Shorthand for [`GlareError::NonFinite`].
+    pub fn non_finite(
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        detail: impl Into<String>,
+    ) -> Self {
+        GlareError::NonFinite {
+            field: field.into(),
+            value: value.to_string(),
+            detail: detail.into(),
         }
     }
 }

@@ -8,6 +8,7 @@
 //! files, prints, or knows about the command line.
 
 pub mod error;
+pub mod json;
 pub mod units;
 
 pub mod debye;

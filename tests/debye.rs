@@ -32,7 +32,7 @@ fn real_m_conserves_energy_at_each_interface() {
             let d = DebyeCoefficients::new(x, c(mr, 0.0)).unwrap();
             let mut worst = 0.0f64;
             for n in 1..=d.terms() {
-                let (tm, te) = d.interface(n);
+                let (tm, te) = d.interface(n).unwrap();
                 for i in [tm, te] {
                     worst = worst.max((i.r22.norm_sqr() + i.t21t12.norm() - 1.0).abs());
                     worst = worst.max((i.r11.norm_sqr() + i.t21t12.norm() - 1.0).abs());
@@ -51,14 +51,14 @@ fn one_minus_r_from_own_expressions() {
         let x = 10.0;
         let d = DebyeCoefficients::with_terms(x, c(mr, mi), 80).unwrap();
         for n in 1..=8 {
-            let (tm, te) = d.interface(n);
+            let (tm, te) = d.interface(n).unwrap();
             for i in [tm, te] {
                 assert!((i.one_minus_r22 - (1.0 - i.r22)).norm() < 1e-14);
                 assert!((i.one_minus_r11 - (1.0 - i.r11)).norm() < 1e-14);
             }
         }
         // n = 80 ≫ x = 10: evanescent outside; inside too unless |m x| > n (10+10i: |y| = 141).
-        for i in [d.interface(80).0, d.interface(80).1] {
+        for i in [d.interface(80).unwrap().0, d.interface(80).unwrap().1] {
             assert!((i.r22 - 1.0).norm() < 1e-13);
             assert!(i.one_minus_r22.norm() > 0.0 && i.one_minus_r22.norm() < 1e-100);
             if c(mr, mi).norm() * x < 80.0 {
@@ -69,10 +69,10 @@ fn one_minus_r_from_own_expressions() {
         // Against Mie in its tail, where |a_n| ~ 1e-17 and a subtraction would leave no digit.
         let mc = mie::coefficients(x, c(mr, mi), TermRule::default()).unwrap();
         let n = mc.terms();
-        let (a, b) = d.mie(n);
-        let rel = ((a - mc.a[n - 1]).norm() / mc.a[n - 1].norm())
-            .max((b - mc.b[n - 1]).norm() / mc.b[n - 1].norm());
-        assert!(mc.a[n - 1].norm() < 1e-14, "tail not reached");
+        let (a, b) = d.mie(n).unwrap();
+        let rel = ((a - mc.a()[n - 1]).norm() / mc.a()[n - 1].norm())
+            .max((b - mc.b()[n - 1]).norm() / mc.b()[n - 1].norm());
+        assert!(mc.a()[n - 1].norm() < 1e-14, "tail not reached");
         assert!(rel < 1e-11, "m = {mr}+{mi}i, n = {n}: relative {rel:.2e}");
     }
 }
@@ -86,9 +86,9 @@ fn closed_sum_error(x: f64, m: Complex64) -> f64 {
     let mut err = 0.0f64;
     let mut scale = 0.0f64;
     for n in 1..=mc.terms() {
-        let (a, b) = d.mie(n);
-        let (tm, te) = d.interface(n);
-        for (v, r, i) in [(a, mc.a[n - 1], tm), (b, mc.b[n - 1], te)] {
+        let (a, b) = d.mie(n).unwrap();
+        let (tm, te) = d.interface(n).unwrap();
+        for (v, r, i) in [(a, mc.a()[n - 1], tm), (b, mc.b()[n - 1], te)] {
             assert!(
                 v.re.is_finite() && v.im.is_finite(),
                 "x = {x}, m = {m}, n = {n}"
@@ -191,13 +191,13 @@ fn orders_plus_remainder_equal_the_mpmath_reference() {
             .fold(0.0, f64::max);
         // Size of the parts: for m → 1 the orders are much larger than their sum.
         let parts = (0..comps.len())
-            .flat_map(|k| amp.s1[k].iter().chain(&amp.s2[k]))
+            .flat_map(|k| amp.s1()[k].iter().chain(&amp.s2()[k]))
             .map(|z| z.norm())
             .fold(0.0, f64::max);
         let mut err = 0.0f64;
         for j in 0..case.angles_deg.len() {
-            let s1: Complex64 = (0..comps.len()).map(|k| amp.s1[k][j]).sum();
-            let s2: Complex64 = (0..comps.len()).map(|k| amp.s2[k][j]).sum();
+            let s1: Complex64 = (0..comps.len()).map(|k| amp.s1()[k][j]).sum();
+            let s2: Complex64 = (0..comps.len()).map(|k| amp.s2()[k][j]).sum();
             err = err.max((s1 - case.s1[j]).norm().max((s2 - case.s2[j]).norm()));
         }
         let rel = err / peak.max(parts);
@@ -206,8 +206,8 @@ fn orders_plus_remainder_equal_the_mpmath_reference() {
         // (the reference lists 5 coefficients even where fewer terms are needed)
         let d5 = DebyeCoefficients::with_terms(case.x, case.m, d.terms().max(5)).unwrap();
         for (n, (ra, rb)) in case.an_first.iter().zip(&case.bn_first).enumerate() {
-            let (a, b) = d5.mie(n + 1);
-            let (tm, te) = d5.interface(n + 1);
+            let (a, b) = d5.mie(n + 1).unwrap();
+            let (tm, te) = d5.interface(n + 1).unwrap();
             for (v, r, i) in [(a, ra, tm), (b, rb, te)] {
                 let scale = r
                     .norm()
@@ -257,8 +257,8 @@ fn with_absorption_eight_orders_are_all_of_mie() {
     let mut err = 0.0f64;
     let mut rest = 0.0f64;
     for j in 0..angles.len() {
-        let s1: Complex64 = (0..8).map(|k| amp.s1[k][j]).sum();
-        let s2: Complex64 = (0..8).map(|k| amp.s2[k][j]).sum();
+        let s1: Complex64 = (0..8).map(|k| amp.s1()[k][j]).sum();
+        let s2: Complex64 = (0..8).map(|k| amp.s2()[k][j]).sum();
         // pointwise, relative to the local Mie value: the dim side angles count too
         let local = sol.amplitudes.s1[j].norm().max(sol.amplitudes.s2[j].norm());
         err = err.max(
@@ -267,7 +267,7 @@ fn with_absorption_eight_orders_are_all_of_mie() {
                 .max((s2 - sol.amplitudes.s2[j]).norm())
                 / local,
         );
-        rest = rest.max(amp.s1[8][j].norm().max(amp.s2[8][j].norm()) / peak);
+        rest = rest.max(amp.s1()[8][j].norm().max(amp.s2()[8][j].norm()) / peak);
     }
     println!("p = 0..7 vs Mie pointwise {err:.1e}; p > 7 / peak {rest:.1e}");
     assert!(err < 1e-9, "p = 0..7 against Mie: {err:.2e}");
@@ -303,7 +303,7 @@ fn p2_alone_shows_the_primary_rainbow_with_its_airy_offset() {
         let amp = amplitudes(&d, &[Component::Order(2)], &angles).unwrap();
         let (mut best, mut at) = (0.0, 0.0);
         for (j, &t) in angles.iter().enumerate() {
-            let i = amp.s1[0][j].norm_sqr(); // ⊥: Airy theory's scalar amplitude
+            let i = amp.s1()[0][j].norm_sqr(); // ⊥: Airy theory's scalar amplitude
             if i > best {
                 best = i;
                 at = t;
@@ -348,8 +348,8 @@ fn p0_matches_geometrical_optics_reflection() {
         let (r_perp, r_par) = fresnel(n, (PI - theta.to_radians()) / 2.0);
         let go_perp = x * x * r_perp / 4.0;
         let go_par = x * x * r_par / 4.0;
-        let e_perp = mean(&amp.s1[0]) / go_perp - 1.0;
-        let e_par = mean(&amp.s2[0]) / go_par - 1.0;
+        let e_perp = mean(&amp.s1()[0]) / go_perp - 1.0;
+        let e_par = mean(&amp.s2()[0]) / go_par - 1.0;
         println!("θ = {theta}: ⟨|S1|²⟩/GO − 1 = {e_perp:.2e}, ⟨|S2|²⟩/GO − 1 = {e_par:.2e}");
         assert!(e_perp.abs() < 0.03, "θ = {theta}: ⊥ {e_perp:.3}");
         // ∥ at 60° sits near Brewster (R_∥ ≈ 1e-4 of R_⊥): there the wave correction of order
@@ -396,8 +396,8 @@ fn p1_matches_geometrical_optics_transmission() {
             .collect();
         let amp = amplitudes(&d, &[Component::Order(1)], &angles).unwrap();
         let mean = |v: &[Complex64]| v.iter().map(|z| z.norm_sqr()).sum::<f64>() / v.len() as f64;
-        let e_perp = mean(&amp.s1[0]) / (x * x * (1.0 - r_perp).powi(2) * div) - 1.0;
-        let e_par = mean(&amp.s2[0]) / (x * x * (1.0 - r_par).powi(2) * div) - 1.0;
+        let e_perp = mean(&amp.s1()[0]) / (x * x * (1.0 - r_perp).powi(2) * div) - 1.0;
+        let e_par = mean(&amp.s2()[0]) / (x * x * (1.0 - r_par).powi(2) * div) - 1.0;
         println!(
             "p = 1, θ = {theta_deg}: ⟨|S1|²⟩/GO − 1 = {e_perp:.2e}, ⟨|S2|²⟩/GO − 1 = {e_par:.2e}"
         );
@@ -417,13 +417,13 @@ fn split_p0_sums_to_p0_and_diffraction_peaks_forward() {
     ];
     let amp = amplitudes(&d, &comps, &angles).unwrap();
     for j in 0..angles.len() {
-        let s = amp.s1[1][j] + amp.s1[2][j];
-        assert!((s - amp.s1[0][j]).norm() <= 1e-12 * amp.s1[0][j].norm().max(1.0));
+        let s = amp.s1()[1][j] + amp.s1()[2][j];
+        assert!((s - amp.s1()[0][j]).norm() <= 1e-12 * amp.s1()[0][j].norm().max(1.0));
     }
     // Fraunhofer: S(0) = x²/2 for the diffracted wave (localization principle cut at n + ½ ≤ x).
-    let s0 = amp.s1[1][0];
+    let s0 = amp.s1()[1][0];
     assert!((s0.re / (x * x / 2.0) - 1.0).abs() < 2.0 / x, "{s0}");
-    assert_eq!(amp.s1[1][5], Complex64::new(0.0, 0.0)); // π_n + τ_n = 0 at 180°
+    assert_eq!(amp.s1()[1][5], Complex64::new(0.0, 0.0)); // π_n + τ_n = 0 at 180°
 }
 
 #[test]
@@ -470,7 +470,7 @@ fn finite_everywhere_on_the_stiff_grid_and_high_orders() {
                 Component::ExternalReflection,
             ];
             let amp = amplitudes(&d, &comps, &[0.0, 45.0, 90.0, 137.7, 180.0]).unwrap();
-            for v in amp.s1.iter().chain(&amp.s2).flatten() {
+            for v in amp.s1().iter().chain(amp.s2()).flatten() {
                 assert!(
                     v.re.is_finite() && v.im.is_finite(),
                     "x = {x}, m = {mr}+{mi}i"
@@ -513,7 +513,7 @@ fn extremes_of_the_domain_stay_finite_and_sum_to_mie() {
             Component::ExternalReflection,
         ];
         let amp = amplitudes(&d, &comps, &[0.0, 90.0, 180.0]).unwrap();
-        for v in amp.s1.iter().chain(&amp.s2).flatten() {
+        for v in amp.s1().iter().chain(amp.s2()).flatten() {
             assert!(v.re.is_finite() && v.im.is_finite(), "x = {x}, m = {m}");
         }
     }
@@ -620,8 +620,9 @@ fn per_component_amplitudes(
     comps
         .iter()
         .map(|comp| {
-            let (a, b): (Vec<Complex64>, Vec<Complex64>) =
-                (1..=d.terms()).map(|n| d.coefficient(comp, n)).unzip();
+            let (a, b): (Vec<Complex64>, Vec<Complex64>) = (1..=d.terms())
+                .map(|n| d.coefficient(comp, n).unwrap())
+                .unzip();
             mie::amplitude_sums(&a, &b, mu).into_iter().unzip()
         })
         .collect()
@@ -631,7 +632,7 @@ fn per_component_amplitudes(
 fn term_scale(d: &DebyeCoefficients, comp: &Component, mu: &[f64]) -> f64 {
     let ab: Vec<f64> = (1..=d.terms())
         .map(|n| {
-            let (a, b) = d.coefficient(comp, n);
+            let (a, b) = d.coefficient(comp, n).unwrap();
             (2 * n + 1) as f64 / (n * (n + 1)) as f64 * (a.norm() + b.norm())
         })
         .collect();
@@ -738,7 +739,7 @@ fn shared_kernel_orders_plus_remainder_equal_mie_in_radians() {
         .collect();
     let mu: Vec<f64> = angles.iter().map(|t| t.cos()).collect();
     let s = glare::debye::amplitudes_rad(&d, &comps, &angles).unwrap();
-    let exact = mie::amplitude_sums(&mie_c.a, &mie_c.b, &mu);
+    let exact = mie::amplitude_sums(mie_c.a(), mie_c.b(), &mu);
     let peak = exact
         .iter()
         .map(|(a, b)| a.norm().max(b.norm()))
@@ -770,4 +771,37 @@ fn radian_entry_point_rejects_bad_angles() {
         .to_string()
         .contains("components"));
     assert!(glare::debye::amplitudes_rad(&d, &[Component::Order(0)], &[0.0, PI]).is_ok());
+}
+
+/// Per-n accessors refuse n outside 1..=terms (and orders above MAX_ORDER) with an error naming
+/// the value, instead of panicking on an index.
+#[test]
+fn per_n_accessors_refuse_out_of_range_n() {
+    let d = DebyeCoefficients::with_terms(10.0, c(1.33, 0.0), 12).unwrap();
+    assert_eq!(d.terms(), 12);
+    for n in [1, 12] {
+        assert!(d.interface(n).is_ok() && d.mie(n).is_ok());
+        assert!(d.coefficient(&Component::Order(3), n).is_ok());
+    }
+    for n in [0, 13, usize::MAX] {
+        let e = d.interface(n).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!("n = {n}")) && e.contains("1 ≤ n ≤ 12"),
+            "{e}"
+        );
+        assert!(d.mie(n).is_err());
+        assert!(d.coefficient(&Component::Diffraction, n).is_err());
+    }
+    let e = d
+        .coefficient(&Component::Order(MAX_ORDER + 1), 1)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("order"), "{e}");
+    // The amplitude rows have one value per angle for every component.
+    let parts = [Component::Order(0), Component::All];
+    let s = amplitudes(&d, &parts, &[10.0, 20.0, 30.0]).unwrap();
+    assert_eq!(s.components(), &parts);
+    assert_eq!(s.angles_deg(), &[10.0, 20.0, 30.0]);
+    assert!(s.s1().iter().chain(s.s2()).all(|row| row.len() == 3));
+    assert_eq!(s.s1().len(), 2);
 }

@@ -59,19 +59,19 @@ fn constant_amplitude_gives_the_aperture_sinc() {
     )
     .unwrap();
     let exact: Vec<Complex64> = img
-        .w
+        .w()
         .iter()
         .map(|&w| s * exact_window(x * w, -beta, beta))
         .collect();
-    assert!(max_rel_error(&img.amplitude_perp, &exact) < 1e-12);
-    let i0 = img.w.iter().position(|w| w.abs() < 1e-12).unwrap();
+    assert!(max_rel_error(img.amplitude_perp(), &exact) < 1e-12);
+    let i0 = img.w().iter().position(|w| w.abs() < 1e-12).unwrap();
     let peak = 2.0 * beta * s.norm();
-    assert!((img.intensity_perp[i0].sqrt() - peak).abs() < 1e-12 * peak);
-    assert!((img.intensity_par[i0] - 4.0 * peak * peak).abs() < 1e-11 * peak * peak);
+    assert!((img.intensity_perp()[i0].sqrt() - peak).abs() < 1e-12 * peak);
+    assert!((img.intensity_par()[i0] - 4.0 * peak * peak).abs() < 1e-11 * peak * peak);
     // zeros: w_k = kπ/(xβ)
     let zeros: Vec<f64> = (1..4).map(|k| k as f64 * PI / (x * beta)).collect();
     let at_zero = glare_image(&setup(x, theta0, half_deg, zeros), &src).unwrap();
-    for v in &at_zero.intensity_perp {
+    for v in at_zero.intensity_perp() {
         assert!(*v < 1e-20 * peak * peak, "{v}");
     }
 }
@@ -91,16 +91,16 @@ fn linear_phase_moves_the_peak_to_w_equal_c() {
     )
     .unwrap();
     let exact: Vec<Complex64> = img
-        .w
+        .w()
         .iter()
         .map(|&w| exact_window(x * (w - shift), -beta, beta))
         .collect();
-    let err = max_rel_error(&img.amplitude_par, &exact);
+    let err = max_rel_error(img.amplitude_par(), &exact);
     assert!(err < 1e-7, "{err}");
-    let peaks = find_peaks(&img.w, &img.intensity, &crit(0.5)).unwrap();
+    let peaks = find_peaks(img.w(), img.intensity(), &crit(0.5)).unwrap();
     assert_eq!(peaks.len(), 1);
     assert!((peaks[0].w - shift).abs() < 1e-4, "{:?}", peaks[0]);
-    assert!(img.converged && img.relative_error_estimate <= 1e-6);
+    assert!(img.converged() && img.relative_error_estimate() <= 1e-6);
 }
 
 /// S(θ) = exp(−((θ−θ0−d)/σ)²) · exp(i x φ(θ)) with φ(θ) = −c (θ−θ0): the Fourier transform of a
@@ -132,22 +132,22 @@ fn gaussian_modulated_amplitude_matches_its_fourier_transform() {
         let (src, exact) = gaussian_case(x, half, 130.0);
         let img =
             glare_image(&setup(x, 130.0, half, glare::glare::default_w_grid()), &src).unwrap();
-        let ex: Vec<Complex64> = img.w.iter().map(|&w| exact(w)).collect();
-        let err = max_rel_error(&img.amplitude_perp, &ex);
+        let ex: Vec<Complex64> = img.w().iter().map(|&w| exact(w)).collect();
+        let err = max_rel_error(img.amplitude_perp(), &ex);
         assert!(err < 1e-7, "x={x}: {err}");
         // the reported estimate bounds the true intensity error
         let peak = ex.iter().fold(0.0f64, |m, v| m.max(v.norm_sqr()));
         let true_err = img
-            .intensity_perp
+            .intensity_perp()
             .iter()
             .zip(&ex)
             .fold(0.0f64, |m, (i, e)| m.max((i - e.norm_sqr()).abs()));
         assert!(
-            true_err <= img.error_estimate.max(1e-15 * peak),
+            true_err <= img.error_estimate().max(1e-15 * peak),
             "x={x}: {true_err} > {}",
-            img.error_estimate
+            img.error_estimate()
         );
-        assert!(img.relative_error_estimate <= 1e-6);
+        assert!(img.relative_error_estimate() <= 1e-6);
     }
 }
 
@@ -174,9 +174,9 @@ fn fixed(x: f64, order: usize, panels: usize, src: &dyn AmplitudeSource) -> Glar
 }
 
 fn image_diff(a: &GlareImage, b: &GlareImage) -> f64 {
-    a.amplitude_perp
+    a.amplitude_perp()
         .iter()
-        .zip(&b.amplitude_perp)
+        .zip(b.amplitude_perp())
         .fold(0.0f64, |m, (p, q)| m.max((p - q).norm()))
 }
 
@@ -211,35 +211,39 @@ fn adaptive_rule_meets_the_tolerance_against_a_refined_reference() {
     let src = glare_like(x);
     let mut s = setup(x, 100.0, 3.6, glare::glare::default_w_grid());
     let img = glare_image(&s, &src).unwrap();
-    s.fixed_panels = Some(img.panels * 4);
+    s.fixed_panels = Some(img.panels() * 4);
     let reference = glare_image(&s, &src).unwrap();
-    let peak = reference.intensity.iter().fold(0.0f64, |m, v| m.max(*v));
+    let peak = reference.intensity().iter().fold(0.0f64, |m, v| m.max(*v));
     let err = img
-        .intensity
+        .intensity()
         .iter()
-        .zip(&reference.intensity)
+        .zip(reference.intensity())
         .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
     assert!(err <= 1e-6 * peak, "relative error {}", err / peak);
     assert!(
-        err <= img.error_estimate,
+        err <= img.error_estimate(),
         "{err} > estimate {}",
-        img.error_estimate
+        img.error_estimate()
     );
     // the p = 0-like term peaks at w = cos(θ/2) (+ sign of the kernel with BH phases)
     // (its spot spans cos(θ/2) for θ across the window, 96.4…103.6°)
-    let pk = find_peaks(&img.w, &img.intensity, &crit(1e-2)).unwrap();
+    let pk = find_peaks(img.w(), img.intensity(), &crit(1e-2)).unwrap();
     let (w_lo, w_hi) = (51.8f64.to_radians().cos(), 48.2f64.to_radians().cos());
     assert!(pk.iter().any(|p| p.w > w_lo && p.w < w_hi), "{pk:?}");
     assert!(pk.iter().any(|p| (p.w + 0.8).abs() < 0.003), "{pk:?}");
     eprintln!(
         "glare-like x=9942: {} points, {} panels, estimate {:.2e}, true {:.2e}",
-        img.quadrature_points,
-        img.panels,
-        img.relative_error_estimate,
+        img.quadrature_points(),
+        img.panels(),
+        img.relative_error_estimate(),
         err / peak
     );
     // far fewer angles than the 8,000 of a rectangle rule
-    assert!(img.quadrature_points < 3000, "{}", img.quadrature_points);
+    assert!(
+        img.quadrature_points() < 3000,
+        "{}",
+        img.quadrature_points()
+    );
 }
 
 #[test]
@@ -257,11 +261,11 @@ fn window_edges_off_any_grid_are_exact() {
         )
         .unwrap();
         let ex: Vec<Complex64> = img
-            .w
+            .w()
             .iter()
             .map(|&w| exact_window(x * w, -beta, beta))
             .collect();
-        assert!(max_rel_error(&img.amplitude_perp, &ex) < 1e-12, "x={x}");
+        assert!(max_rel_error(img.amplitude_perp(), &ex) < 1e-12, "x={x}");
     }
 }
 
@@ -278,13 +282,13 @@ fn tiny_and_huge_size_parameters() {
         });
         let img = glare_image(&setup(x, 95.0, half, glare::glare::default_w_grid()), &src).unwrap();
         let ex: Vec<Complex64> = img
-            .w
+            .w()
             .iter()
             .map(|&w| 2.0 * exact_window(x * (w - shift), -beta, beta))
             .collect();
-        let err = max_rel_error(&img.amplitude_perp, &ex);
+        let err = max_rel_error(img.amplitude_perp(), &ex);
         assert!(err < 1e-7, "x={x}: {err}");
-        assert!(img.intensity.iter().all(|v| v.is_finite()));
+        assert!(img.intensity().iter().all(|v| v.is_finite()));
     }
 }
 
@@ -305,12 +309,16 @@ fn windows_near_0_and_180_degrees_are_clipped() {
             &src,
         )
         .unwrap();
-        let ex: Vec<Complex64> = img.w.iter().map(|&w| exact_window(x * w, lo, hi)).collect();
+        let ex: Vec<Complex64> = img
+            .w()
+            .iter()
+            .map(|&w| exact_window(x * w, lo, hi))
+            .collect();
         assert!(
-            max_rel_error(&img.amplitude_perp, &ex) < 1e-12,
+            max_rel_error(img.amplitude_perp(), &ex) < 1e-12,
             "θ0={theta0}"
         );
-        assert!(img.window_deg.0 >= 0.0 && img.window_deg.1 <= 180.0);
+        assert!(img.window_deg().0 >= 0.0 && img.window_deg().1 <= 180.0);
     }
 }
 
@@ -344,8 +352,8 @@ fn amplitudes_are_evaluated_only_inside_the_window_and_counted() {
         count: Cell::new(0),
     };
     let img = glare_image(&setup(800.0, theta0, half, vec![-0.5, 0.0, 0.5]), &w).unwrap();
-    assert_eq!(img.amplitude_evaluations, w.count.get());
-    assert_eq!(img.quadrature_points, img.panels * img.panel_order);
+    assert_eq!(img.amplitude_evaluations(), w.count.get());
+    assert_eq!(img.quadrature_points(), img.panels() * img.panel_order());
 }
 
 #[test]
@@ -591,18 +599,21 @@ fn survey_panel_order_cost() {
             s.panel_order = order;
             s.tolerance = tol;
             let img = glare_image(&s, &src).unwrap();
-            s.fixed_panels = Some(img.panels * 4);
+            s.fixed_panels = Some(img.panels() * 4);
             let r = glare_image(&s, &src).unwrap();
-            let peak = r.intensity.iter().fold(0.0f64, |m, v| m.max(*v));
+            let peak = r.intensity().iter().fold(0.0f64, |m, v| m.max(*v));
             let err = img
-                .intensity
+                .intensity()
                 .iter()
-                .zip(&r.intensity)
+                .zip(r.intensity())
                 .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
                 / peak;
             eprintln!(
                 "q={order:2} tol={tol:.0e}: points {:5} (evals {:5}) est {:.1e} true {:.1e}",
-                img.quadrature_points, img.amplitude_evaluations, img.relative_error_estimate, err
+                img.quadrature_points(),
+                img.amplitude_evaluations(),
+                img.relative_error_estimate(),
+                err
             );
         }
     }
@@ -868,17 +879,21 @@ fn mie_image_meets_its_tolerance_against_a_refined_run() {
         let s = paper_setup(theta0);
         let img = glare_image(&s, &mie).unwrap();
         let mut r = s.clone();
-        r.fixed_panels = Some(2 * img.panels);
+        r.fixed_panels = Some(2 * img.panels());
         let reference = glare_image(&r, &mie).unwrap();
-        let peak = reference.intensity.iter().fold(0.0f64, |m, v| m.max(*v));
+        let peak = reference.intensity().iter().fold(0.0f64, |m, v| m.max(*v));
         let err = img
-            .intensity
+            .intensity()
             .iter()
-            .zip(&reference.intensity)
+            .zip(reference.intensity())
             .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
         assert!(err <= 1e-6 * peak, "θ0={theta0}: {}", err / peak);
-        assert!(err <= img.error_estimate.max(1e-13 * peak), "θ0={theta0}");
-        assert!(img.quadrature_points <= 1200, "{}", img.quadrature_points);
+        assert!(err <= img.error_estimate().max(1e-13 * peak), "θ0={theta0}");
+        assert!(
+            img.quadrature_points() <= 1200,
+            "{}",
+            img.quadrature_points()
+        );
     }
 }
 
@@ -904,18 +919,18 @@ fn debye_order_images_add_up_coherently_to_the_mie_image() {
     let mut sum = vec![Complex64::new(0.0, 0.0); s.w.len()];
     for comp in components {
         let img = glare_image(&s, &base.with_component(comp).unwrap()).unwrap();
-        for (acc, a) in sum.iter_mut().zip(&img.amplitude_perp) {
+        for (acc, a) in sum.iter_mut().zip(img.amplitude_perp()) {
             *acc += a;
         }
     }
-    let err = max_rel_error(&sum, &total.amplitude_perp);
+    let err = max_rel_error(&sum, total.amplitude_perp());
     assert!(err < 1e-10, "{err}");
     // and the p = 2 image peaks on the dark side (w < 0), p = 0 at +cos(70°)
     let p2 = glare_image(&s, &base.with_component(Component::Order(2)).unwrap()).unwrap();
-    let top = find_peaks(&p2.w, &p2.intensity, &crit(0.5)).unwrap();
+    let top = find_peaks(p2.w(), p2.intensity(), &crit(0.5)).unwrap();
     assert!(top.iter().all(|p| p.w < 0.0), "{top:?}");
     let p0 = glare_image(&s, &base).unwrap();
-    let top = find_peaks(&p0.w, &p0.intensity, &crit(0.5)).unwrap();
+    let top = find_peaks(p0.w(), p0.intensity(), &crit(0.5)).unwrap();
     assert!(
         top.iter()
             .any(|p| (p.w - 70f64.to_radians().cos()).abs() < 0.03),
@@ -1029,15 +1044,15 @@ fn shared_debye_components_equal_single_component_images() {
         (0..=240).map(|k| -1.2 + 0.01 * k as f64).collect(),
     );
     let total = glare_image(&s, &mie).unwrap();
-    let peak = total.intensity.iter().fold(0.0f64, |a, v| a.max(*v));
+    let peak = total.intensity().iter().fold(0.0f64, |a, v| a.max(*v));
     for (k, &p) in orders.iter().enumerate() {
         let single = DebyeAmplitudes::new(mie.coefficients(), Component::Order(p)).unwrap();
         let a = glare_image(&s, &single).unwrap();
         let b = glare_image(&s, &shared.view(k).unwrap()).unwrap();
         let worst = a
-            .intensity
+            .intensity()
             .iter()
-            .zip(&b.intensity)
+            .zip(b.intensity())
             .fold(0.0f64, |w, (u, v)| w.max((u - v).abs()));
         assert!(worst <= 1e-12 * peak, "p = {p}: {worst:e} of peak {peak:e}");
     }

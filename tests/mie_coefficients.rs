@@ -306,9 +306,11 @@ fn every_part_of_the_series_matches_mpmath() {
         let c = mie::coefficients(x, m, TermRule::Fixed(n + 5)).unwrap();
         let a_ref = Complex64::new(a_ref[0], a_ref[1]);
         let b_ref = Complex64::new(b_ref[0], b_ref[1]);
-        let err = (c.a[n - 1] - a_ref).norm().max((c.b[n - 1] - b_ref).norm());
+        let err = (c.a()[n - 1] - a_ref)
+            .norm()
+            .max((c.b()[n - 1] - b_ref).norm());
         let diff_ref = a_ref - b_ref;
-        let err_diff = (c.a_minus_b[n - 1] - diff_ref).norm();
+        let err_diff = (c.a_minus_b()[n - 1] - diff_ref).norm();
         worst = worst.max(err);
         // |a_n|, |b_n| ≤ 1: absolute error. Measured max 7.4e-13 over all n ≤ 10150 at x = 1e4
         // (at the resonant n = 10043); the Miller-form sweep tried once gave 1.8e-11 there.
@@ -321,4 +323,27 @@ fn every_part_of_the_series_matches_mpmath() {
         );
     }
     println!("max |Δa_n|, |Δb_n| over the table: {worst:.2e}");
+}
+
+/// The per-term arrays behind the accessors always have `terms()` entries, also after
+/// `truncated` (the fields are private so nothing else can change one without the others).
+#[test]
+fn accessor_lengths_agree() {
+    let c = mie::coefficients(50.0, Complex64::new(1.5, 0.01), TermRule::default()).unwrap();
+    for k in [c.terms(), 1, 7, c.terms() + 10] {
+        let t = c.truncated(k);
+        let n = t.terms();
+        assert_eq!(n, k.clamp(1, c.terms()));
+        assert!([t.a().len(), t.b().len(), t.a_minus_b().len()]
+            .iter()
+            .all(|&l| l == n));
+        assert!([t.absorption_a().len(), t.absorption_b().len()]
+            .iter()
+            .all(|&l| l == n));
+        assert!(t.tail_bound() >= c.tail_bound());
+        assert_eq!(
+            (t.x(), t.m(), t.wiscombe_terms()),
+            (c.x(), c.m(), c.wiscombe_terms())
+        );
+    }
 }

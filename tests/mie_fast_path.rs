@@ -97,17 +97,17 @@ fn real_index_loop_agrees_with_the_complex_loop() {
             // Rounding grows like √N ε (see `Coefficients::rounding_bound`).
             let tol = 1e-14 * (n as f64).sqrt().max(1.0) * 10.0;
             let cases = [
-                ("a", relative_gap(&real.a[..n], &complex.a[..n])),
-                ("b", relative_gap(&real.b[..n], &complex.b[..n])),
+                ("a", relative_gap(&real.a()[..n], &complex.a()[..n])),
+                ("b", relative_gap(&real.b()[..n], &complex.b()[..n])),
                 (
                     "a - b",
-                    relative_gap(&real.a_minus_b[..n], &complex.a_minus_b[..n]),
+                    relative_gap(&real.a_minus_b()[..n], &complex.a_minus_b()[..n]),
                 ),
             ];
             for (what, gap) in cases {
                 assert!(gap <= tol, "{what}: x = {x}, m = {m_re}: {gap:e} > {tol:e}");
             }
-            assert!(real.absorption_a.iter().all(|&v| v == 0.0));
+            assert!(real.absorption_a().iter().all(|&v| v == 0.0));
         }
     }
 }

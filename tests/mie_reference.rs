@@ -35,8 +35,8 @@ fn compare(case: &RefCase) -> Errors {
     let coeff = case
         .an_first
         .iter()
-        .zip(&c.a)
-        .chain(case.bn_first.iter().zip(&c.b))
+        .zip(c.a())
+        .chain(case.bn_first.iter().zip(c.b()))
         .map(|(r, v)| (r - v).norm() / r.norm().max(f64::MIN_POSITIVE))
         .fold(0.0, f64::max);
     Errors {

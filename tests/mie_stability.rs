@@ -240,9 +240,11 @@ fn term_rules_and_truncation() {
     let cut = reference.truncated(wiscombe.terms());
     assert_eq!(cut.terms(), wiscombe.terms());
     for i in 0..cut.terms() {
-        assert!((cut.a[i] - wiscombe.a[i]).norm() <= 1e-15 * wiscombe.a[i].norm().max(1e-300));
+        assert!(
+            (cut.a()[i] - wiscombe.a()[i]).norm() <= 1e-15 * wiscombe.a()[i].norm().max(1e-300)
+        );
     }
-    assert!(cut.tail_bound > reference.tail_bound);
+    assert!(cut.tail_bound() > reference.tail_bound());
 }
 
 #[test]
@@ -277,7 +279,7 @@ fn angular_functions_closed_forms() {
         let mut s1 = c(0.0, 0.0);
         for n in 1..=coeffs.terms() {
             let w = (2 * n + 1) as f64 / (n * (n + 1)) as f64;
-            s1 += (coeffs.a[n - 1] * pi[n] + coeffs.b[n - 1] * tau[n]) * w;
+            s1 += (coeffs.a()[n - 1] * pi[n] + coeffs.b()[n - 1] * tau[n]) * w;
         }
         assert!((amp.s1[i] - s1).norm() <= 1e-11 * amp.s1[0].norm(), "θ={t}");
     }

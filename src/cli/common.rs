@@ -205,9 +205,11 @@ pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<
     Ok((0..count).map(|i| start + i as f64 * step).collect())
 }
 
-/// Prints one JSON object on stdout. Refuses NaN/∞ anywhere (serde_json would write null).
-pub fn print_json(value: &Value) -> Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
+/// Prints one JSON object on stdout. Refuses NaN/∞ anywhere in a typed value
+/// ([`glare::json::to_string_pretty`]); a `Value` from `json!` has already turned them into
+/// null, so its numbers go through [`finite`].
+pub fn print_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<()> {
+    let text = glare::json::to_string_pretty(value)?;
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{text}")?;
     Ok(())
@@ -216,10 +218,7 @@ pub fn print_json(value: &Value) -> Result<()> {
 /// A JSON number from an f64 that must be finite; the error names the field.
 pub fn finite(field: &str, v: f64) -> Result<Value> {
     if !v.is_finite() {
-        bail!(GlareError::NoConvergence {
-            what: field.to_string(),
-            detail: format!("non-finite value {v}"),
-        });
+        bail!(GlareError::non_finite(field, v, "refused in the output"));
     }
     Ok(Value::from(v))
 }

@@ -98,7 +98,7 @@ fn run_mie(args: ConvergenceMieArgs) -> Result<()> {
     // Reference: the default (full-precision) cut plus 10 x^{1/3} + 30 more terms.
     let default_c = mie::coefficients(x, m, TermRule::default())?;
     let n_default = default_c.terms();
-    let n_wiscombe = default_c.wiscombe_terms;
+    let n_wiscombe = default_c.wiscombe_terms();
     let n_ref = n_default + (10.0 * x.cbrt()) as usize + 30;
     let reference = mie::coefficients(x, m, TermRule::Fixed(n_ref))?;
     let n_ref = reference.terms();

@@ -131,17 +131,17 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
     let mut fine = setup.clone();
     fine.tolerance = 1e-10;
     let adaptive = glare_image(&fine, &mie)?;
-    fine.fixed_panels = Some(2 * adaptive.panels);
+    fine.fixed_panels = Some(2 * adaptive.panels());
     let reference = glare_image(&fine, &mie)?;
     let mut quadrature = Vec::new();
-    let mut panels = (adaptive.panels / 12).max(1);
-    while 2 * panels <= 3 * adaptive.panels {
+    let mut panels = (adaptive.panels() / 12).max(1);
+    while 2 * panels <= 3 * adaptive.panels() {
         let mut s = setup.clone();
         s.fixed_panels = Some(panels);
         let (img, t) = timed(|| Ok(glare_image(&s, &mie)?))?;
         quadrature.push(Point {
-            n: img.quadrature_points,
-            error: relative_error(&img.intensity, &reference.intensity),
+            n: img.quadrature_points(),
+            error: relative_error(img.intensity(), reference.intensity()),
             time_s: t,
         });
         panels = (panels * 4).div_ceil(3).max(panels + 1);
@@ -153,7 +153,7 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
     order_setup.tolerance = 1e-8;
     order_setup.reference_intensity = Some(
         reference
-            .intensity
+            .intensity()
             .iter()
             .fold(f64::MIN_POSITIVE, |a, v| a.max(*v)),
     );
@@ -167,8 +167,8 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         let (img, t): (GlareImage, f64) = timed(|| Ok(glare_image(&order_setup, &source)?))?;
         elapsed += t;
         for k in 0..w.len() {
-            sum_par[k] += img.amplitude_par[k];
-            sum_perp[k] += img.amplitude_perp[k];
+            sum_par[k] += img.amplitude_par()[k];
+            sum_perp[k] += img.amplitude_perp()[k];
         }
         let intensity: Vec<f64> = sum_par
             .iter()
@@ -177,7 +177,7 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
             .collect();
         orders.push(Point {
             n: p,
-            error: relative_error(&intensity, &reference.intensity),
+            error: relative_error(&intensity, reference.intensity()),
             time_s: elapsed,
         });
     }
@@ -203,7 +203,7 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
             let source = MieAmplitudes::new(xl, r.m_relative, TermRule::default())?;
             let mut s = spectral_setup.clone();
             s.x = xl;
-            Ok(glare_image(&s, &source)?.intensity)
+            Ok(glare_image(&s, &source)?.intensity().to_vec())
         })?;
         per_node.push((intensity, t));
     }
@@ -249,9 +249,9 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         rel.m_relative.re,
         rel.m_relative.im,
         rel.model,
-        mie.coefficients().a.len(),
-        reference.panel_order,
-        2 * adaptive.panels,
+        mie.coefficients().a().len(),
+        reference.panel_order(),
+        2 * adaptive.panels(),
         args.spectrum
             .as_ref()
             .map(|p| p.display().to_string())
@@ -286,12 +286,12 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
             "orders": sweep("max_order", &orders)?,
             "wavelengths": sweep("wavelength_samples", &spectral)?,
             "default_run": {
-                "quadrature_points": default_img.quadrature_points,
-                "error": finite("error", relative_error(&default_img.intensity, &reference.intensity))?,
-                "error_estimate": finite("error estimate", default_img.relative_error_estimate)?,
+                "quadrature_points": default_img.quadrature_points(),
+                "error": finite("error", relative_error(default_img.intensity(), reference.intensity()))?,
+                "error_estimate": finite("error estimate", default_img.relative_error_estimate())?,
                 "time_s": default_t,
             },
-            "reference_quadrature_points": reference.quadrature_points,
+            "reference_quadrature_points": reference.quadrature_points(),
             "spectral_trimmed_fraction": dropped,
             "plot": args.plot.as_ref().map(|p| p.display().to_string()),
             "model": model,
@@ -302,9 +302,9 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         println!("{model}");
         println!(
             "default run (tolerance 1e-6): {} quadrature points, error {:.2e} (estimate {:.2e}), {:.3} s",
-            default_img.quadrature_points,
-            relative_error(&default_img.intensity, &reference.intensity),
-            default_img.relative_error_estimate,
+            default_img.quadrature_points(),
+            relative_error(default_img.intensity(), reference.intensity()),
+            default_img.relative_error_estimate(),
             default_t
         );
         for (title, label, points) in [

@@ -91,7 +91,7 @@ pub fn run(args: DebyeArgs) -> Result<()> {
         for (k, p) in orders.iter().enumerate() {
             per_order.insert(
                 p.to_string(),
-                amplitudes_json(&format!("S of p = {p}"), &amp.s1[k], &amp.s2[k])?,
+                amplitudes_json(&format!("S of p = {p}"), &amp.s1()[k], &amp.s2()[k])?,
             );
         }
         let mut out = json!({
@@ -100,7 +100,7 @@ pub fn run(args: DebyeArgs) -> Result<()> {
             "terms": coefficients.terms(),
             "angles_deg": angles,
             "orders": per_order,
-            "remainder": amplitudes_json("remainder", &amp.s1[k_rem], &amp.s2[k_rem])?,
+            "remainder": amplitudes_json("remainder", &amp.s1()[k_rem], &amp.s2()[k_rem])?,
             "model": {
                 "index": model,
                 "series": "Debye (Hovenac & Lock 1992), Bohren & Huffman S1, S2, e^{-iωt}",
@@ -113,8 +113,8 @@ pub fn run(args: DebyeArgs) -> Result<()> {
         });
         if args.split_p0 {
             out["p0_split"] = json!({
-                "diffraction": amplitudes_json("diffraction", &amp.s1[k_rem + 1], &amp.s2[k_rem + 1])?,
-                "reflection": amplitudes_json("reflection", &amp.s1[k_rem + 2], &amp.s2[k_rem + 2])?,
+                "diffraction": amplitudes_json("diffraction", &amp.s1()[k_rem + 1], &amp.s2()[k_rem + 1])?,
+                "reflection": amplitudes_json("reflection", &amp.s1()[k_rem + 2], &amp.s2()[k_rem + 2])?,
                 "note": "split by the localization principle: n + 1/2 <= x gives diffraction 1/2 and reflection -R22/2, larger n only reflection (1 - R22)/2; the two sum to p = 0",
             });
         }
@@ -140,8 +140,8 @@ pub fn run(args: DebyeArgs) -> Result<()> {
     println!("{header}");
     for (j, theta) in angles.iter().enumerate() {
         let mut row = format!("{theta:>10.4}");
-        for k in 0..amp.components.len() {
-            let i = 0.5 * (amp.s1[k][j].norm_sqr() + amp.s2[k][j].norm_sqr());
+        for k in 0..amp.components().len() {
+            let i = 0.5 * (amp.s1()[k][j].norm_sqr() + amp.s2()[k][j].norm_sqr());
             row.push_str(&format!(" {i:>12.5e}"));
         }
         println!("{row}");

@@ -316,13 +316,13 @@ fn monochromatic(args: &ImageArgs, mut setup: ImageSetup) -> Result<Outcome> {
         // each order to the tolerance of the total image's peak, not of its own
         let mut order_setup = setup.clone();
         order_setup.reference_intensity = Some(
-            img.intensity
+            img.intensity()
                 .iter()
                 .fold(f64::MIN_POSITIVE, |m, v| m.max(*v)),
         );
         for (k, &p) in list.iter().enumerate() {
             let order_image = glare_image(&order_setup, &debye.view(k)?)?;
-            orders.push((p, order_image.intensity));
+            orders.push((p, order_image.intensity().to_vec()));
         }
     }
     Ok(Outcome {
@@ -330,16 +330,16 @@ fn monochromatic(args: &ImageArgs, mut setup: ImageSetup) -> Result<Outcome> {
         model: format!(
             "Lorenz–Mie (Bohren & Huffman, kernel exp(+ixw(θ−θ0))), m = {}{:+}i, {}; {} Mie terms; \
              quadrature {} Gauss–Legendre panels × {} points, tolerance {:e} of the peak",
-            sphere.m.re, sphere.m.im, sphere.model, c.a.len(), img.panels, img.panel_order, setup.tolerance
+            sphere.m.re, sphere.m.im, sphere.model, c.a().len(), img.panels(), img.panel_order(), setup.tolerance
         ),
-        intensity: img.intensity,
-        intensity_par: img.intensity_par,
-        intensity_perp: img.intensity_perp,
-        quadrature_points: img.quadrature_points,
-        amplitude_evaluations: img.amplitude_evaluations,
-        error_estimate: img.error_estimate,
-        relative_error_estimate: img.relative_error_estimate,
-        window_deg: img.window_deg,
+        intensity: img.intensity().to_vec(),
+        intensity_par: img.intensity_par().to_vec(),
+        intensity_perp: img.intensity_perp().to_vec(),
+        quadrature_points: img.quadrature_points(),
+        amplitude_evaluations: img.amplitude_evaluations(),
+        error_estimate: img.error_estimate(),
+        relative_error_estimate: img.relative_error_estimate(),
+        window_deg: img.window_deg(),
         spectral: None,
         orders,
     })
@@ -416,7 +416,7 @@ fn spectral(args: &ImageArgs, setup: ImageSetup, path: &std::path::Path) -> Resu
         let total = glare_image(&s, &MieAmplitudes::new(x, m, TermRule::default())?)?;
         part_setup.reference_intensity = Some(
             total
-                .intensity
+                .intensity()
                 .iter()
                 .fold(f64::MIN_POSITIVE, |a, v| a.max(*v)),
         );

@@ -92,7 +92,7 @@ fn solution_json(
         "x": finite("x", sphere.x)?,
         "m": complex_json("m", sphere.m)?,
         "terms": c.terms(),
-        "wiscombe_terms": c.wiscombe_terms,
+        "wiscombe_terms": c.wiscombe_terms(),
         "qext": finite("qext", e.qext)?,
         "qsca": finite("qsca", e.qsca)?,
         "qabs": finite("qabs", e.qabs)?,
@@ -107,8 +107,8 @@ fn solution_json(
             "sphere": sphere.model,
             "theory": "Lorenz–Mie, Bohren & Huffman (1983) conventions: m = n + ik, exp(-iωt), S1/S2 per BH (4.74)",
             "terms_rule": rule_text(rule),
-            "tail_bound": finite("tail_bound", c.tail_bound)?,
-            "rounding_bound": finite("rounding_bound", c.rounding_bound)?,
+            "tail_bound": finite("tail_bound", c.tail_bound())?,
+            "rounding_bound": finite("rounding_bound", c.rounding_bound())?,
             "error_estimate_meaning": "max over angles |S - S_exact| / max |S|, from tail and rounding bounds",
         },
         "elapsed_s": elapsed,
@@ -124,7 +124,7 @@ fn print_table(sol: &MieSolution, sphere: &Sphere, rule: TermRule, elapsed: f64)
         "  terms = {}   (rule: {}; Wiscombe's N = {})",
         c.terms(),
         rule_text(rule),
-        c.wiscombe_terms
+        c.wiscombe_terms()
     );
     println!(
         "  Q_ext  = {:<20.12e}  Q_sca = {:<20.12e}  Q_abs = {:.12e}",
@@ -186,7 +186,7 @@ fn write_csv(path: &Path, sol: &MieSolution) -> Result<()> {
         "phase_function",
     ])?;
     let amp = &sol.amplitudes;
-    let (x, qsca) = (sol.coefficients.x, sol.efficiencies.qsca);
+    let (x, qsca) = (sol.coefficients.x(), sol.efficiencies.qsca);
     for i in 0..amp.angles_deg.len() {
         let (s1, s2) = (amp.s1[i], amp.s2[i]);
         let mu = mie::mueller(s1, s2);
@@ -220,9 +220,9 @@ fn write_plot(path: &Path, sol: &MieSolution) -> Result<()> {
     let mut fig = Figure::new(
         format!(
             "Lorenz–Mie, x = {}, m = {}{:+}i, {} terms",
-            c.x,
-            c.m.re,
-            c.m.im,
+            c.x(),
+            c.m().re,
+            c.m().im,
             c.terms()
         ),
         "scattering angle θ [deg]",

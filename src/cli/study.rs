@@ -6,7 +6,6 @@ use anyhow::{Context, Result};
 use clap::Args;
 use glare::plot::{self, ImageFormat};
 use glare::study::{self, StudyFile, StudyResult};
-use glare::GlareError;
 use serde_json::{json, Value};
 use std::path::PathBuf;
 
@@ -53,8 +52,8 @@ fn summary_json(
     args: &StudyArgs,
     elapsed: f64,
 ) -> Result<Value> {
-    let mut v = serde_json::to_value(result)?;
-    reject_non_finite(&v, "study")?;
+    // A NaN in the typed result is refused here (serde_json would write null).
+    let mut v = glare::json::to_value(result)?;
     let quadrature: usize = result.panels.iter().map(|p| p.quadrature_points).sum();
     v["model"] = json!(format!(
         "glare-point image (van de Hulst & Wang 1991, paper Eq. 4, kernel exp(+ixw(θ−θ0)) with \
@@ -81,27 +80,6 @@ fn summary_json(
     v["quadrature_points"] = json!(quadrature);
     v["elapsed_s"] = json!(elapsed);
     Ok(v)
-}
-
-/// serde_json writes NaN/∞ as null; a null where a number belongs means a bug upstream.
-fn reject_non_finite(v: &Value, path: &str) -> Result<()> {
-    match v {
-        Value::Number(n) if n.as_f64().is_some_and(|x| !x.is_finite()) => {
-            Err(GlareError::NoConvergence {
-                what: path.to_string(),
-                detail: "non-finite number in the study result".into(),
-            }
-            .into())
-        }
-        Value::Array(a) => a
-            .iter()
-            .enumerate()
-            .try_for_each(|(i, x)| reject_non_finite(x, &format!("{path}[{i}]"))),
-        Value::Object(o) => o
-            .iter()
-            .try_for_each(|(k, x)| reject_non_finite(x, &format!("{path}.{k}"))),
-        _ => Ok(()),
-    }
 }
 
 fn print_table(result: &StudyResult) {

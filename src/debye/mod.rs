@@ -30,7 +30,7 @@
 //! // p = 0, p = 2 and everything else (p = 1 and p ≥ 3) at the primary rainbow:
 //! let parts = [Component::Order(0), Component::Order(2), Component::AllExcept(vec![0, 2])];
 //! let s = amplitudes(&debye, &parts, &[137.7]).unwrap();
-//! let total: Complex64 = s.s1.iter().map(|v| v[0]).sum();
+//! let total: Complex64 = s.s1().iter().map(|v| v[0]).sum();
 //! let exact = mie::amplitudes(&mie, &[137.7]).unwrap().s1[0];
 //! assert!((total - exact).norm() < 1e-12 * exact.norm().max(1.0));
 //! ```
@@ -92,7 +92,7 @@ impl DebyeCoefficients {
 
     /// Interface coefficients with the same x, m and number of terms as a Mie coefficient set.
     pub fn for_mie(c: &mie::Coefficients) -> Result<Self> {
-        Self::with_terms(c.x, c.m, c.terms())
+        Self::with_terms(c.x(), c.m(), c.terms())
     }
 
     /// Interface coefficients for n = 1..=terms.
@@ -121,23 +121,44 @@ impl DebyeCoefficients {
         self.tm.len()
     }
 
-    /// Interface coefficients of partial wave n (1-based): (TM ↔ a_n, TE ↔ b_n).
-    pub fn interface(&self, n: usize) -> (InterfaceCoefficients, InterfaceCoefficients) {
-        (self.tm[n - 1], self.te[n - 1])
+    /// Interface coefficients of partial wave n (1-based): (TM ↔ a_n, TE ↔ b_n). Errors unless
+    /// 1 ≤ n ≤ [`terms`](Self::terms).
+    pub fn interface(&self, n: usize) -> Result<(InterfaceCoefficients, InterfaceCoefficients)> {
+        let i = self.index(n)?;
+        Ok((self.tm[i], self.te[i]))
     }
 
-    /// The contribution of `component` to (a_n, b_n), n = 1..=terms.
-    pub fn coefficient(&self, component: &Component, n: usize) -> (Complex64, Complex64) {
+    /// The contribution of `component` to (a_n, b_n) for 1 ≤ n ≤ [`terms`](Self::terms) (an
+    /// error otherwise, or for an order above [`MAX_ORDER`]).
+    pub fn coefficient(&self, component: &Component, n: usize) -> Result<(Complex64, Complex64)> {
+        validate_component(component)?;
+        let i = self.index(n)?;
         let hits = n as f64 + 0.5 <= self.x;
-        (
-            component_value(component, &self.tm[n - 1], hits),
-            component_value(component, &self.te[n - 1], hits),
-        )
+        Ok((
+            component_value(component, &self.tm[i], hits),
+            component_value(component, &self.te[i], hits),
+        ))
     }
 
-    /// Mie a_n, b_n from the closed-form sum over all orders.
-    pub fn mie(&self, n: usize) -> (Complex64, Complex64) {
+    /// Mie a_n, b_n from the closed-form sum over all orders (1 ≤ n ≤ terms, else an error).
+    pub fn mie(&self, n: usize) -> Result<(Complex64, Complex64)> {
         self.coefficient(&Component::All, n)
+    }
+
+    /// Index n − 1 of partial wave n, or the error naming n and the allowed range.
+    fn index(&self, n: usize) -> Result<usize> {
+        if (1..=self.terms()).contains(&n) {
+            Ok(n - 1)
+        } else {
+            Err(GlareError::invalid(
+                "n",
+                n,
+                format!(
+                    "a partial wave 1 ≤ n ≤ {} (the terms of this set)",
+                    self.terms()
+                ),
+            ))
+        }
     }
 }
 
@@ -197,10 +218,35 @@ fn component_value(component: &Component, c: &InterfaceCoefficients, hits: bool)
 /// S1, S2 of each component at each angle: `s1[k][j]` for component k at angle j.
 #[derive(Clone, Debug)]
 pub struct ComponentAmplitudes {
-    pub angles_deg: Vec<f64>,
-    pub components: Vec<Component>,
-    pub s1: Vec<Vec<Complex64>>,
-    pub s2: Vec<Vec<Complex64>>,
+    angles_deg: Vec<f64>,
+    components: Vec<Component>,
+    s1: Vec<Vec<Complex64>>,
+    s2: Vec<Vec<Complex64>>,
+}
+
+/// Read access only: one row per component, each row one value per angle (kept consistent by
+/// [`amplitudes`], the only constructor).
+impl ComponentAmplitudes {
+    /// The scattering angles, degrees.
+    pub fn angles_deg(&self) -> &[f64] {
+        &self.angles_deg
+    }
+    /// The components, in the order asked for.
+    pub fn components(&self) -> &[Component] {
+        &self.components
+    }
+    /// S1: `s1()[k][j]` of component k at angle j.
+    pub fn s1(&self) -> &[Vec<Complex64>] {
+        &self.s1
+    }
+    /// S2: `s2()[k][j]` of component k at angle j.
+    pub fn s2(&self) -> &[Vec<Complex64>] {
+        &self.s2
+    }
+    /// (S1 rows, S2 rows) by value, without copying.
+    pub fn into_rows(self) -> (Vec<Vec<Complex64>>, Vec<Vec<Complex64>>) {
+        (self.s1, self.s2)
+    }
 }
 
 /// Per-n weights of every component for the shared kernel. The remainder is filled with its
@@ -375,7 +421,7 @@ mod tests {
         let dy = -1.0 / y + 1.0 / (1.0 / y - y.cos() / y.sin());
         let a1 = ((dy / m + 1.0 / x) * psi1 - psi0) / ((dy / m + 1.0 / x) * xi1 - xi0);
         let b1 = ((dy * m + 1.0 / x) * psi1 - psi0) / ((dy * m + 1.0 / x) * xi1 - xi0);
-        let (a, b) = c.mie(1);
+        let (a, b) = c.mie(1).unwrap();
         assert!((a - a1).norm() < 1e-14, "{a} {a1}");
         assert!((b - b1).norm() < 1e-14, "{b} {b1}");
     }
@@ -406,7 +452,7 @@ mod tests {
             let (ua, ub) = (dn[n] / m + nx, dn[n] * m + nx);
             let a = (ua * psi[n] - psi[n - 1]) / (ua * xi(n) - xi(n - 1));
             let b = (ub * psi[n] - psi[n - 1]) / (ub * xi(n) - xi(n - 1));
-            let (da, db) = d.mie(n);
+            let (da, db) = d.mie(n).unwrap();
             worst = worst.max((da - a).norm().max((db - b).norm()));
         }
         assert!(worst < 5e-12, "max |Σ Debye − BH| = {worst:.2e}");

@@ -269,29 +269,98 @@ impl ImageSetup {
 /// A computed glare-point image.
 #[derive(Debug, Clone)]
 pub struct GlareImage {
-    pub w: Vec<f64>,
+    w: Vec<f64>,
     /// A_∥ (from S2) and A_⊥ (from S1), Eq. 4.
-    pub amplitude_par: Vec<Complex64>,
-    pub amplitude_perp: Vec<Complex64>,
+    amplitude_par: Vec<Complex64>,
+    amplitude_perp: Vec<Complex64>,
     /// |A_∥|², |A_⊥|² and their mean (unpolarized light).
-    pub intensity_par: Vec<f64>,
-    pub intensity_perp: Vec<f64>,
-    pub intensity: Vec<f64>,
+    intensity_par: Vec<f64>,
+    intensity_perp: Vec<f64>,
+    intensity: Vec<f64>,
     /// Angles at which S entered the final rule (= panels × panel_order).
-    pub quadrature_points: usize,
+    quadrature_points: usize,
     /// All S evaluations, refinement passes included.
-    pub amplitude_evaluations: usize,
-    pub panels: usize,
-    pub panel_order: usize,
+    amplitude_evaluations: usize,
+    panels: usize,
+    panel_order: usize,
     /// Estimated bound on the absolute intensity error (max over polarizations and w).
-    pub error_estimate: f64,
+    error_estimate: f64,
     /// `error_estimate` / peak of `intensity` (or / `reference_intensity` when given).
-    pub relative_error_estimate: f64,
+    relative_error_estimate: f64,
     /// The integration window after clipping to [0°, 180°].
-    pub window_deg: (f64, f64),
-    pub half_aperture_deg: f64,
+    window_deg: (f64, f64),
+    half_aperture_deg: f64,
     /// True unless `fixed_panels` was set and the estimate exceeds the tolerance.
-    pub converged: bool,
+    converged: bool,
+}
+
+/// Read access only: `w`, the amplitudes and the intensities have one entry per w point, which
+/// [`glare_image`] guarantees and the private fields keep true.
+impl GlareImage {
+    /// The image coordinates w (paper Eq. 3), as given in the setup.
+    pub fn w(&self) -> &[f64] {
+        &self.w
+    }
+    /// A_∥(w) (from S2), Eq. 4.
+    pub fn amplitude_par(&self) -> &[Complex64] {
+        &self.amplitude_par
+    }
+    /// A_⊥(w) (from S1), Eq. 4.
+    pub fn amplitude_perp(&self) -> &[Complex64] {
+        &self.amplitude_perp
+    }
+    /// |A_∥|².
+    pub fn intensity_par(&self) -> &[f64] {
+        &self.intensity_par
+    }
+    /// |A_⊥|².
+    pub fn intensity_perp(&self) -> &[f64] {
+        &self.intensity_perp
+    }
+    /// (|A_∥|² + |A_⊥|²)/2, unpolarized light.
+    pub fn intensity(&self) -> &[f64] {
+        &self.intensity
+    }
+    /// Angles at which S entered the final rule (= panels × panel_order).
+    pub fn quadrature_points(&self) -> usize {
+        self.quadrature_points
+    }
+    /// All S evaluations, refinement passes included.
+    pub fn amplitude_evaluations(&self) -> usize {
+        self.amplitude_evaluations
+    }
+    /// Gauss–Legendre panels of the final rule.
+    pub fn panels(&self) -> usize {
+        self.panels
+    }
+    /// Points per panel.
+    pub fn panel_order(&self) -> usize {
+        self.panel_order
+    }
+    /// Estimated bound on the absolute intensity error (max over polarizations and w).
+    pub fn error_estimate(&self) -> f64 {
+        self.error_estimate
+    }
+    /// `error_estimate` / peak of `intensity` (or / `reference_intensity` when given).
+    pub fn relative_error_estimate(&self) -> f64 {
+        self.relative_error_estimate
+    }
+    /// The integration window (degrees) after clipping to [0°, 180°].
+    pub fn window_deg(&self) -> (f64, f64) {
+        self.window_deg
+    }
+    /// The lens half-aperture angle, degrees.
+    pub fn half_aperture_deg(&self) -> f64 {
+        self.half_aperture_deg
+    }
+    /// True unless `fixed_panels` was set and the estimate exceeds the tolerance.
+    pub fn converged(&self) -> bool {
+        self.converged
+    }
+    /// The intensities (unpolarized, ∥, ⊥) by value, without copying.
+    pub fn into_intensities(self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        (self.intensity, self.intensity_par, self.intensity_perp)
+    }
 }
 
 /// The image of paper Eq. 4 for `setup`, from the amplitudes of `source`.

@@ -76,12 +76,13 @@ impl AmplitudeSource for DebyeAmplitudes {
             .iter()
             .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
             .collect();
-        let mut amp = debye::amplitudes(
+        let amp = debye::amplitudes(
             &self.coefficients,
             std::slice::from_ref(&self.component),
             &deg,
         )?;
-        Ok((amp.s1.swap_remove(0), amp.s2.swap_remove(0)))
+        let (mut s1, mut s2) = amp.into_rows();
+        Ok((s1.swap_remove(0), s2.swap_remove(0)))
     }
 }
 
@@ -170,10 +171,11 @@ impl AmplitudeSource for DebyeComponentView<'_> {
                 .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
                 .collect();
             let amp = debye::amplitudes(&self.shared.coefficients, &self.shared.components, &deg)?;
+            let (s1, s2) = amp.into_rows();
             *cache = Some(ComponentCache {
                 theta_rad: theta_rad.to_vec(),
-                s1: amp.s1,
-                s2: amp.s2,
+                s1,
+                s2,
             });
         }
         let c = cache.as_ref().expect("filled above");

@@ -178,10 +178,7 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
             }
         }
         if !(end.rms_sq.is_finite() && end.finite_check.is_finite()) {
-            result = Some(Err(GlareError::NoConvergence {
-                what: "Mie coefficients".into(),
-                detail: format!("non-finite a_n/b_n at x = {x}, m = {m}"),
-            }));
+            result = Some(Err(non_finite_coefficients(x, m)));
             break;
         }
         let record_from = sums.record_from;
@@ -239,29 +236,29 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
 #[derive(Debug, Clone)]
 pub struct Coefficients {
     /// Size parameter x = 2πa/λ.
-    pub x: f64,
+    x: f64,
     /// Relative refractive index m = n + ik (k ≥ 0 absorbing).
-    pub m: Complex64,
+    m: Complex64,
     /// a_n, n = 1 … terms (index n − 1), Bohren & Huffman convention.
-    pub a: Vec<Complex64>,
+    a: Vec<Complex64>,
     /// b_n, n = 1 … terms (index n − 1).
-    pub b: Vec<Complex64>,
+    b: Vec<Complex64>,
     /// Re a_n − |a_n|² ≥ 0, computed without cancellation (absorption per TM partial wave).
-    pub absorption_a: Vec<f64>,
+    absorption_a: Vec<f64>,
     /// Re b_n − |b_n|² ≥ 0.
-    pub absorption_b: Vec<f64>,
+    absorption_b: Vec<f64>,
     /// a_n − b_n from its own closed form (a_n ≈ b_n when m → 1; Q_back and S(180°) need the
     /// difference to full relative precision).
-    pub a_minus_b: Vec<Complex64>,
+    a_minus_b: Vec<Complex64>,
     /// Wiscombe's N for this x (for reference; the default rule never uses fewer).
-    pub wiscombe_terms: usize,
+    wiscombe_terms: usize,
     /// The rule the term count came from.
-    pub rule: TermRule,
+    rule: TermRule,
     /// Bound on |S1|, |S2| of the dropped tail Σ_{n>terms} (n + ½)√(2(|a_n|² + |b_n|²)), from the
     /// terms computed beyond the cut (|π_n|, |τ_n| ≤ n(n+1)/2).
-    pub tail_bound: f64,
+    tail_bound: f64,
     /// Rounding bound on |S1|, |S2| from summing the kept terms in double precision.
-    pub rounding_bound: f64,
+    rounding_bound: f64,
 }
 
 /// Checks the documented domain: 1e-8 ≤ x ≤ 1e6, finite m with Re m ≥ 0, Im m ≥ 0,
@@ -785,6 +782,15 @@ fn real_loop_body<S: TermSink>(
     end
 }
 
+/// The error for a coefficient loop that produced NaN or ∞ (never seen inside the domain).
+fn non_finite_coefficients(x: f64, m: Complex64) -> GlareError {
+    GlareError::non_finite(
+        "Mie coefficients a_n/b_n",
+        "NaN or ∞",
+        format!("at x = {x}, m = {m}"),
+    )
+}
+
 /// Per-term bound on |S1|, |S2| contributions: (2n+1)/2 (|a_n| + |b_n|) ≤ (n + ½)√(2(|a_n|² + |b_n|²)).
 fn term_bound(n: usize, a: Complex64, b: Complex64) -> f64 {
     (n as f64 + 0.5) * (2.0 * (a.norm_sqr() + b.norm_sqr())).sqrt()
@@ -868,10 +874,7 @@ pub fn coefficients(x: f64, m: Complex64, rule: TermRule) -> Result<Coefficients
         // Any NaN or ∞ among the kept values propagates into these sums.
         let finite = raw.bound_sum.is_finite() && end.finite_check.is_finite();
         if !finite {
-            return Err(GlareError::NoConvergence {
-                what: "Mie coefficients".into(),
-                detail: format!("non-finite a_n/b_n at x = {x}, m = {m}"),
-            });
+            return Err(non_finite_coefficients(x, m));
         }
         return Ok(coeffs);
     }
@@ -881,10 +884,67 @@ pub fn coefficients(x: f64, m: Complex64, rule: TermRule) -> Result<Coefficients
     })
 }
 
+/// Read access only: every per-term array has `terms()` entries (n = 1 … terms at index n − 1),
+/// which the constructors guarantee and which the fields being private keeps true.
 impl Coefficients {
-    /// Number of terms kept.
+    /// Number of terms kept (≥ 1).
     pub fn terms(&self) -> usize {
         self.a.len()
+    }
+
+    /// Size parameter x = 2πa/λ.
+    pub fn x(&self) -> f64 {
+        self.x
+    }
+
+    /// Relative refractive index m = n + ik (k ≥ 0 absorbing).
+    pub fn m(&self) -> Complex64 {
+        self.m
+    }
+
+    /// a_n, n = 1 … terms (index n − 1), Bohren & Huffman convention.
+    pub fn a(&self) -> &[Complex64] {
+        &self.a
+    }
+
+    /// b_n, n = 1 … terms (index n − 1).
+    pub fn b(&self) -> &[Complex64] {
+        &self.b
+    }
+
+    /// Re a_n − |a_n|² ≥ 0, computed without cancellation (absorption per TM partial wave).
+    pub fn absorption_a(&self) -> &[f64] {
+        &self.absorption_a
+    }
+
+    /// Re b_n − |b_n|² ≥ 0.
+    pub fn absorption_b(&self) -> &[f64] {
+        &self.absorption_b
+    }
+
+    /// a_n − b_n from its own closed form (full relative precision when m → 1).
+    pub fn a_minus_b(&self) -> &[Complex64] {
+        &self.a_minus_b
+    }
+
+    /// Wiscombe's N for this x (the default rule never uses fewer).
+    pub fn wiscombe_terms(&self) -> usize {
+        self.wiscombe_terms
+    }
+
+    /// The rule the term count came from.
+    pub fn rule(&self) -> TermRule {
+        self.rule
+    }
+
+    /// Bound on |S1|, |S2| of the dropped tail (see the field docs in the source).
+    pub fn tail_bound(&self) -> f64 {
+        self.tail_bound
+    }
+
+    /// Rounding bound on |S1|, |S2| from summing the kept terms in double precision.
+    pub fn rounding_bound(&self) -> f64 {
+        self.rounding_bound
     }
 
     fn truncate(&mut self, terms: usize) {

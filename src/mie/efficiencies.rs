@@ -24,8 +24,8 @@ pub struct Efficiencies {
 
 /// Q_ext, Q_sca, Q_abs, Q_back, Q_pr and g of a coefficient set.
 pub fn efficiencies(c: &Coefficients) -> Efficiencies {
-    let x2 = c.x * c.x;
-    let n_terms = c.a.len();
+    let x2 = c.x() * c.x();
+    let n_terms = c.a().len();
     let mut sca = 0.0;
     let mut abs = 0.0;
     let mut back = Complex64::new(0.0, 0.0);
@@ -35,17 +35,17 @@ pub fn efficiencies(c: &Coefficients) -> Efficiencies {
     for i in 0..n_terms {
         let n = (i + 1) as f64;
         let inv_n1 = 1.0 / (n + 1.0);
-        let (a, b) = (c.a[i], c.b[i]);
+        let (a, b) = (c.a()[i], c.b()[i]);
         let w = 2.0 * n + 1.0;
         sca += w * (a.norm_sqr() + b.norm_sqr());
-        abs += w * (c.absorption_a[i] + c.absorption_b[i]);
-        back += c.a_minus_b[i] * (w * sign);
+        abs += w * (c.absorption_a()[i] + c.absorption_b()[i]);
+        back += c.a_minus_b()[i] * (w * sign);
         sign = -sign;
         // BH (4.79): n(n+2)/(n+1) Re(a_n a*_{n+1} + b_n b*_{n+1}) + (2n+1)/(n(n+1)) Re(a_n b*_n),
         // with (2n+1)/(n(n+1)) = 1/n + 1/(n+1) and n(n+2)/(n+1) = (n+1) − 1/(n+1).
         g_sum += (inv_n + inv_n1) * (a.re * b.re + a.im * b.im);
         if i + 1 < n_terms {
-            let (a1, b1) = (c.a[i + 1], c.b[i + 1]);
+            let (a1, b1) = (c.a()[i + 1], c.b()[i + 1]);
             g_sum += (n + 1.0 - inv_n1)
                 * ((a.re * a1.re + a.im * a1.im) + (b.re * b1.re + b.im * b1.im));
         }

@@ -106,7 +106,7 @@ fn cosine_deg(theta_deg: f64) -> f64 {
 pub fn amplitudes(c: &Coefficients, angles_deg: &[f64]) -> Result<Amplitudes> {
     check_angles(angles_deg)?;
     let mu: Vec<f64> = angles_deg.iter().map(|&t| cosine_deg(t)).collect();
-    let sums = amplitude_sums(&c.a, &c.b, &mu);
+    let sums = amplitude_sums(c.a(), c.b(), &mu);
     let (mut s1, mut s2): (Vec<Complex64>, Vec<Complex64>) = sums.into_iter().unzip();
     // Exact backscatter from a_n − b_n: S1(π) = −S2(π) = Σ (2n+1)/2 (−1)^{n+1} (a_n − b_n)
     // (π_n(−1) = (−1)^{n+1} n(n+1)/2, τ_n(−1) = −π_n(−1)); the general sum would lose the
@@ -129,7 +129,7 @@ pub fn amplitudes(c: &Coefficients, angles_deg: &[f64]) -> Result<Amplitudes> {
 pub fn backscatter_amplitude(c: &Coefficients) -> Complex64 {
     let mut sum = Complex64::new(0.0, 0.0);
     let mut sign = 1.0;
-    for (i, d) in c.a_minus_b.iter().enumerate() {
+    for (i, d) in c.a_minus_b().iter().enumerate() {
         sum += d * (sign * (i as f64 + 1.5));
         sign = -sign;
     }
@@ -207,7 +207,7 @@ pub fn relative_error_estimate(c: &Coefficients, amp: &Amplitudes) -> f64 {
         .chain(amp.s2.iter())
         .map(|z| z.norm())
         .fold(0.0, f64::max);
-    let abs = c.tail_bound + c.rounding_bound;
+    let abs = c.tail_bound() + c.rounding_bound();
     if peak > 0.0 {
         abs / peak
     } else {

@@ -132,6 +132,9 @@ pub fn log_derivative(z: Complex64, n_max: usize) -> Vec<Complex64> {
 }
 
 /// As [`log_derivative`] with an explicit start index (raised to n_max + 1 if lower).
+// Hidden: it exists for the tests that show what a too-low start (the popular |z| + 16) costs;
+// users want `log_derivative`, whose start is always sufficient.
+#[doc(hidden)]
 pub fn log_derivative_from(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
     let rho = psi_ratios_from(z, n_max, start);
     let z_inv = RecipComplex::new(z);
@@ -149,6 +152,8 @@ pub fn psi_ratios(z: Complex64, n_max: usize) -> Vec<Complex64> {
 
 /// As [`psi_ratios`] with an explicit start index. The start value is the large-n asymptote
 /// ρ_n ≈ z/(2n+3) (ψ_n ∝ z^{n+1}/(2n+1)!!).
+// Hidden for the reason of `log_derivative_from`.
+#[doc(hidden)]
 pub fn psi_ratios_from(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
     #[cfg(target_arch = "x86_64")]
     if has_fma() {

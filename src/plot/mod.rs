@@ -220,8 +220,8 @@ fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>> {
 }
 
 fn plot_error<E: std::fmt::Display>(e: E) -> GlareError {
-    GlareError::Io {
-        path: "plot".into(),
+    GlareError::Plot {
+        what: "rendering".into(),
         message: e.to_string(),
     }
 }

@@ -214,7 +214,7 @@ pub fn run_study(study: &StudyFile) -> Result<StudyResult> {
         m_relative: [m.re, m.im],
         index_model: rel.model,
         half_aperture_deg: study.half_aperture_deg,
-        mie_terms: mie.coefficients().a.len(),
+        mie_terms: mie.coefficients().a().len(),
         visibility_threshold: study.visibility_threshold,
         panels,
     })
@@ -236,7 +236,7 @@ fn run_panel(
     setup.w = w.to_vec();
     setup.tolerance = study.tolerance;
     let total = glare_image(&setup, mie)?;
-    let total_peak = total.intensity.iter().fold(0.0f64, |a, v| a.max(*v));
+    let total_peak = total.intensity().iter().fold(0.0f64, |a, v| a.max(*v));
     // each order to the tolerance of the total image's peak, not of its own
     let mut order_setup = setup.clone();
     order_setup.reference_intensity = Some(total_peak.max(f64::MIN_POSITIVE));
@@ -255,7 +255,7 @@ fn run_panel(
         pmax: pmax as u32,
         ..GoOptions::default()
     };
-    let sweep = go_sweep(m.re, spec.theta0_deg, total.window_deg, &go_options)?;
+    let sweep = go_sweep(m.re, spec.theta0_deg, total.window_deg(), &go_options)?;
     let at_theta0 = go::glare_points(m.re, spec.theta0_deg, &go_options)?;
     let mut orders = Vec::with_capacity(imaged.len());
     let mut max_order_error = 0.0f64;
@@ -266,10 +266,10 @@ fn run_panel(
     )?;
     for (k, &p) in imaged.iter().enumerate() {
         let image = glare_image(&order_setup, &components.view(k)?)?;
-        max_order_error = max_order_error.max(image.relative_error_estimate);
+        max_order_error = max_order_error.max(image.relative_error_estimate());
         let (imax, peak_intensity) =
             image
-                .intensity
+                .intensity()
                 .iter()
                 .copied()
                 .enumerate()
@@ -277,12 +277,12 @@ fn run_panel(
                     (0, 0.0f64),
                     |acc, (i, v)| if v > acc.1 { (i, v) } else { acc },
                 );
-        let peaks = find_peaks(w, &image.intensity, &order_criteria)?
+        let peaks = find_peaks(w, image.intensity(), &order_criteria)?
             .into_iter()
             .map(|pk| (pk.w, pk.intensity))
             .collect();
         let rainbow = go::rainbow(p as u32, m.re)?
-            .filter(|r| r.theta_deg >= total.window_deg.0 && r.theta_deg <= total.window_deg.1);
+            .filter(|r| r.theta_deg >= total.window_deg().0 && r.theta_deg <= total.window_deg().1);
         orders.push(OrderResult {
             p,
             peak_w: w[imax],
@@ -290,8 +290,8 @@ fn run_panel(
             relative_peak: 0.0,
             visible: false,
             peaks,
-            quadrature_points: image.quadrature_points,
-            intensity: image.intensity,
+            quadrature_points: image.quadrature_points(),
+            intensity: image.intensity().to_vec(),
             go: GoOrder {
                 at_theta0: at_theta0
                     .iter()
@@ -323,7 +323,7 @@ fn run_panel(
         .iter()
         .map(|o| (o.p, o.intensity.as_slice()))
         .collect();
-    let peaks = attribute_peaks(w, &total.intensity, &labelled, &criteria)?
+    let peaks = attribute_peaks(w, total.intensity(), &labelled, &criteria)?
         .into_iter()
         .map(|pk| PanelPeak {
             w: pk.w,
@@ -342,15 +342,15 @@ fn run_panel(
             .clone()
             .unwrap_or_else(|| panel_letter(index).to_string()),
         theta0_deg: spec.theta0_deg,
-        window_deg: total.window_deg,
+        window_deg: total.window_deg(),
         w: w.to_vec(),
-        intensity: total.intensity,
+        intensity: total.intensity().to_vec(),
         peaks,
         orders,
         shown_orders: shown,
-        quadrature_points: total.quadrature_points,
-        error_estimate: total.error_estimate,
-        relative_error_estimate: total.relative_error_estimate,
+        quadrature_points: total.quadrature_points(),
+        error_estimate: total.error_estimate(),
+        relative_error_estimate: total.relative_error_estimate(),
         max_order_relative_error_estimate: max_order_error,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
