@@ -10,7 +10,6 @@
 //! files, prints, or knows about the command line.
 
 pub mod error;
-pub mod json;
 pub mod units;
 
 pub mod debye;
@@ -20,6 +19,7 @@ pub mod go;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod report;
 pub mod scene;
 pub mod spectrum;
 pub mod study;

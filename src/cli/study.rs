@@ -52,8 +52,8 @@ fn summary_json(
     args: &StudyArgs,
     elapsed: f64,
 ) -> Result<Value> {
-    // A NaN in the typed result is refused here (serde_json would write null).
-    let mut v = glare::json::to_value(result)?;
+    glare::report::require_finite(result, "study")?;
+    let mut v = serde_json::to_value(result)?;
     let quadrature: usize = result.panels.iter().map(|p| p.quadrature_points).sum();
     v["model"] = json!(format!(
         "glare-point image (van de Hulst & Wang 1991, paper Eq. 4, kernel exp(+ixw(θ−θ0)) with \
