@@ -119,15 +119,15 @@ fn complex_amplitudes_compare_term_by_term() {
     let d = DebyeCoefficients::new(x, Complex64::new(WATER, 0.0)).unwrap();
     let s = amplitudes(&d, &[Component::Order(2)], &[peak, far]).unwrap();
     let a = airy.amplitude(peak).unwrap();
-    let phase = (a.s1 / s.s1[0][0]).arg();
+    let phase = (a.s1 / s.s1()[0][0]).arg();
     assert!(
         phase.abs() < 0.05,
         "phase(Airy/Debye) at the peak = {phase}"
     );
-    assert!((a.s1 - s.s1[0][0]).norm() < 0.05 * s.s1[0][0].norm());
+    assert!((a.s1 - s.s1()[0][0]).norm() < 0.05 * s.s1()[0][0].norm());
     let (go1, go2) = ray_sum(2, WATER, x, far).unwrap();
-    assert!((go1 - s.s1[0][1]).norm() < 0.02 * s.s1[0][1].norm());
-    assert!((go2 - s.s2[0][1]).norm() < 0.02 * s.s2[0][1].norm());
+    assert!((go1 - s.s1()[0][1]).norm() < 0.02 * s.s1()[0][1].norm());
+    assert!((go2 - s.s2()[0][1]).norm() < 0.02 * s.s2()[0][1].norm());
 }
 
 /// The supernumerary maxima (zeros of Ai') sit where the Debye term has its maxima.
@@ -143,7 +143,7 @@ fn supernumeraries_match_debye_maxima() {
             .map(|i| m.theta_deg + 0.4 * width * f64::from(i) / 100.0)
             .collect();
         let s = amplitudes(&d, &[Component::Order(2)], &grid).unwrap();
-        let j = s.s1[0]
+        let j = s.s1()[0]
             .iter()
             .enumerate()
             .max_by(|a, b| a.1.norm().total_cmp(&b.1.norm()))
@@ -194,7 +194,7 @@ fn bubbles_have_no_rainbow() {
     let peak_over_x2 = |m: f64, x: f64| {
         let d = DebyeCoefficients::new(x, Complex64::new(m, 0.0)).unwrap();
         let s = amplitudes(&d, &[Component::Order(2)], &angles).unwrap();
-        s.s1[0].iter().map(|v| v.norm_sqr()).fold(0.0, f64::max) / (x * x)
+        s.s1()[0].iter().map(|v| v.norm_sqr()).fold(0.0, f64::max) / (x * x)
     };
     let bubble = peak_over_x2(0.75, 8e3) / peak_over_x2(0.75, 1e3);
     let drop = peak_over_x2(WATER, 8e3) / peak_over_x2(WATER, 1e3);

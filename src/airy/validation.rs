@@ -163,13 +163,13 @@ pub fn compare_with_debye(
         }
     };
     let parallel = pol(
-        &debye.s2[0],
+        &debye.s2()[0],
         &|j| airy_values[j].s2.norm_sqr(),
         &|j| airy_values[j].s2_corrected.norm_sqr(),
         &|j| estimates[j].parallel,
     );
     let perpendicular = pol(
-        &debye.s1[0],
+        &debye.s1()[0],
         &|j| airy_values[j].s1.norm_sqr(),
         &|j| airy_values[j].s1_corrected.norm_sqr(),
         &|j| estimates[j].perpendicular,
