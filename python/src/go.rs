@@ -1,0 +1,456 @@
+//! `glare.orders`, `glare.rainbow`, `glare.rainbows`: geometrical optics by Debye order
+//! (`glare::go`), with m from a wavelength and media or given directly.
+
+use crate::convert::{
+    array1, broadcast_shape, broadcast_to, integers, invalid, real_out, reals, OrPy, Values,
+};
+use crate::medium::Media;
+use glare::go::{self, GoOptions};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use rayon::prelude::*;
+
+/// The real relative index for GO: `index=` directly, or from `wavelength_nm` and the media.
+/// Returns the values (scalar or array) and where they came from.
+pub fn resolve_index(
+    py: Python<'_>,
+    wavelength_nm: Option<&Bound<'_, PyAny>>,
+    index: Option<&Bound<'_, PyAny>>,
+    medium: &str,
+    surrounding: &str,
+    temperature_c: f64,
+) -> PyResult<(Values<f64>, String)> {
+    match (wavelength_nm, index) {
+        (Some(_), Some(_)) => Err(invalid(
+            "index",
+            "given with wavelength_nm",
+            "either wavelength_nm (with medium/surrounding) or index, not both",
+        )),
+        (None, None) => Err(invalid(
+            "wavelength_nm",
+            "(missing)",
+            "wavelength_nm=NM (vacuum) or index=M",
+        )),
+        (None, Some(obj)) => {
+            let m = reals("index", obj)?;
+            for v in m.to_vec() {
+                if !(v.is_finite() && v > 0.0) || v == 1.0 {
+                    return Err(invalid(
+                        "index",
+                        v,
+                        "a real relative index > 0, ≠ 1 (a sphere of m = 1 does not scatter)",
+                    ));
+                }
+            }
+            Ok((m, "given relative index".to_string()))
+        }
+        (Some(obj), None) => {
+            let wl = reals("wavelength_nm", obj)?;
+            let media = Media::new(medium, surrounding, &[temperature_c])?;
+            let values = py
+                .detach(|| {
+                    wl.to_vec()
+                        .iter()
+                        .map(|&l| media.relative(l, temperature_c))
+                        .collect::<glare::Result<Vec<_>>>()
+                })
+                .or_py()?;
+            let model = values.first().map(|v| v.model.clone()).unwrap_or_default();
+            let mut ms = Vec::with_capacity(values.len());
+            for v in &values {
+                if v.m_relative.re == 1.0 {
+                    return Err(invalid(
+                        "m_relative",
+                        1.0,
+                        "a relative index ≠ 1: particle and surrounding have the same index",
+                    ));
+                }
+                ms.push(v.m_relative.re);
+            }
+            let m = match wl {
+                Values::Scalar(_) => Values::Scalar(ms[0]),
+                Values::Array(a) => Values::Array(
+                    numpy::ndarray::ArrayD::from_shape_vec(a.raw_dim(), ms)
+                        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?,
+                ),
+            };
+            let mut text = format!("{model} (vacuum wavelength)");
+            if values.iter().any(|v| v.m_relative.im != 0.0) {
+                text.push_str("; GO uses Re(m), Im(m) ignored");
+            }
+            Ok((m, text))
+        }
+    }
+}
+
+fn options(pmax: u32, threshold: f64, divergence_tolerance_deg: f64) -> PyResult<GoOptions> {
+    let o = GoOptions {
+        pmax,
+        threshold,
+        divergence_tolerance_deg,
+    };
+    o.validate().or_py()?;
+    Ok(o)
+}
+
+/// One glare point of geometrical optics (returned by `glare.orders`).
+#[pyclass(module = "glare", frozen, get_all)]
+#[derive(Clone)]
+pub struct GlarePoint {
+    /// Scattering angle θ of the light, degrees.
+    pub theta_deg: f64,
+    /// Real relative index used.
+    pub m: f64,
+    /// Debye order: chords travelled inside (0 = external reflection).
+    pub p: u32,
+    /// Side of the droplet (+1 or −1) on which the ray leaves.
+    pub q: i32,
+    /// Number of full turns in the deviation θ' = qθ + 360° k − …
+    pub k: i64,
+    /// Position in the image, w = q cos τ (paper Eq. 3).
+    pub w: f64,
+    /// Grazing angle of incidence τ, degrees.
+    pub tau_deg: f64,
+    /// Grazing angle of refraction τ', degrees (None for p = 0).
+    pub tau_prime_deg: Option<f64>,
+    /// Total deviation, degrees.
+    pub deviation_deg: f64,
+    /// GO intensity, parallel polarization (None where GO diverges).
+    pub intensity_par: Option<f64>,
+    /// GO intensity, perpendicular polarization (None where GO diverges).
+    pub intensity_perp: Option<f64>,
+    /// Unpolarized intensity over the brightest point at this θ (None where GO diverges).
+    pub relative_intensity: Option<f64>,
+    /// Relative intensity ≥ threshold (or divergent).
+    pub visible: bool,
+    /// Within divergence_tolerance_deg of a rainbow or of 0°/180°.
+    pub divergent: bool,
+}
+
+#[pymethods]
+impl GlarePoint {
+    fn __repr__(&self) -> String {
+        format!(
+            "GlarePoint(theta_deg={}, p={}, q={}, k={}, w={:.6}, relative_intensity={}, visible={}, divergent={})",
+            self.theta_deg,
+            self.p,
+            self.q,
+            self.k,
+            self.w,
+            self.relative_intensity
+                .map(|v| format!("{v:.4e}"))
+                .unwrap_or_else(|| "None".into()),
+            if self.visible { "True" } else { "False" },
+            if self.divergent { "True" } else { "False" },
+        )
+    }
+}
+
+fn point(theta_deg: f64, m: f64, g: go::GlarePoint) -> GlarePoint {
+    GlarePoint {
+        theta_deg,
+        m,
+        p: g.p,
+        q: g.q,
+        k: g.k,
+        w: g.w,
+        tau_deg: g.tau_deg,
+        tau_prime_deg: g.tau_prime_deg,
+        deviation_deg: g.deviation_deg,
+        intensity_par: g.intensity_par,
+        intensity_perp: g.intensity_perp,
+        relative_intensity: g.relative_intensity,
+        visible: g.visible,
+        divergent: g.divergent,
+    }
+}
+
+/// orders(theta_deg, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=False)
+/// --
+///
+/// Every glare point of orders p = 0..pmax that a light at scattering angle(s) `theta_deg`
+/// makes (paper Eqs. 1–3; intensity = Fresnel × divergence factor). m is the real relative index
+/// `index`, or comes from the vacuum wavelength(s) `wavelength_nm` and the media. `theta_deg` and
+/// the wavelength/index may be arrays; they are broadcast and the points of every element are
+/// returned in C order, each carrying its theta_deg and m.
+///
+/// Returns a list of GlarePoint records, or with as_arrays=True a dict of 1-D numpy arrays (one
+/// entry per point; NaN marks what GO does not define there: tau_prime_deg of p = 0, the
+/// intensities of a divergent point).
+#[pyfunction]
+#[pyo3(signature = (theta_deg, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn orders(
+    py: Python<'_>,
+    theta_deg: &Bound<'_, PyAny>,
+    wavelength_nm: Option<&Bound<'_, PyAny>>,
+    index: Option<&Bound<'_, PyAny>>,
+    medium: &str,
+    surrounding: &str,
+    temperature_c: f64,
+    pmax: u32,
+    threshold: f64,
+    divergence_tolerance_deg: f64,
+    as_arrays: bool,
+) -> PyResult<Py<PyAny>> {
+    let theta = reals("theta_deg", theta_deg)?;
+    let (m, _) = resolve_index(py, wavelength_nm, index, medium, surrounding, temperature_c)?;
+    let opts = options(pmax, threshold, divergence_tolerance_deg)?;
+    let shape = broadcast_shape(
+        "theta_deg, wavelength_nm/index",
+        &[theta.shape(), m.shape()],
+    )?;
+    let thetas = broadcast_to(&theta, &shape);
+    let ms = broadcast_to(&m, &shape);
+    let points = py
+        .detach(|| {
+            thetas
+                .par_iter()
+                .zip(ms.par_iter())
+                .map(|(&t, &m)| {
+                    go::glare_points(m, t, &opts)
+                        .map(|pts| pts.into_iter().map(|g| point(t, m, g)).collect::<Vec<_>>())
+                })
+                .collect::<glare::Result<Vec<Vec<GlarePoint>>>>()
+        })
+        .or_py()?;
+    let points: Vec<GlarePoint> = points.into_iter().flatten().collect();
+    if !as_arrays {
+        return Ok(pyo3::types::PyList::new(py, points)?.into_any().unbind());
+    }
+    let dict = PyDict::new(py);
+    let col = |f: &dyn Fn(&GlarePoint) -> f64| -> Py<PyAny> {
+        array1(py, points.iter().map(f).collect())
+    };
+    let nan = f64::NAN;
+    dict.set_item("theta_deg", col(&|g| g.theta_deg))?;
+    dict.set_item("m", col(&|g| g.m))?;
+    dict.set_item("w", col(&|g| g.w))?;
+    dict.set_item("tau_deg", col(&|g| g.tau_deg))?;
+    dict.set_item("tau_prime_deg", col(&|g| g.tau_prime_deg.unwrap_or(nan)))?;
+    dict.set_item("deviation_deg", col(&|g| g.deviation_deg))?;
+    dict.set_item("intensity_par", col(&|g| g.intensity_par.unwrap_or(nan)))?;
+    dict.set_item("intensity_perp", col(&|g| g.intensity_perp.unwrap_or(nan)))?;
+    dict.set_item(
+        "relative_intensity",
+        col(&|g| g.relative_intensity.unwrap_or(nan)),
+    )?;
+    let ints = |f: &dyn Fn(&GlarePoint) -> i64| -> Py<PyAny> {
+        use numpy::IntoPyArray;
+        points
+            .iter()
+            .map(f)
+            .collect::<Vec<i64>>()
+            .into_pyarray(py)
+            .into_any()
+            .unbind()
+    };
+    dict.set_item("p", ints(&|g| i64::from(g.p)))?;
+    dict.set_item("q", ints(&|g| i64::from(g.q)))?;
+    dict.set_item("k", ints(&|g| g.k))?;
+    let bools = |f: &dyn Fn(&GlarePoint) -> bool| -> Py<PyAny> {
+        use numpy::IntoPyArray;
+        points
+            .iter()
+            .map(f)
+            .collect::<Vec<bool>>()
+            .into_pyarray(py)
+            .into_any()
+            .unbind()
+    };
+    dict.set_item("visible", bools(&|g| g.visible))?;
+    dict.set_item("divergent", bools(&|g| g.divergent))?;
+    Ok(dict.into_any().unbind())
+}
+
+/// The rainbow of order p (returned by `glare.rainbow` and in `RainbowTable.rainbows`).
+#[pyclass(module = "glare", frozen, get_all)]
+pub struct Rainbow {
+    /// Debye order(s) p ≥ 2.
+    pub p: Py<PyAny>,
+    /// Real relative index(es) m.
+    pub m: Py<PyAny>,
+    /// Rainbow scattering angle θ, degrees.
+    pub theta_deg: Py<PyAny>,
+    /// Position of the rainbow ray in the image, w = q cos τ.
+    pub w: Py<PyAny>,
+    /// Grazing angle of incidence τ of the rainbow ray, degrees (cos²τ = (p² − m²)/(p² − 1)).
+    pub tau_deg: Py<PyAny>,
+    /// Side (+1/−1) and turns k of the deviation.
+    pub q: Py<PyAny>,
+    pub k: Py<PyAny>,
+    /// Total deviation of the rainbow ray, degrees.
+    pub deviation_deg: Py<PyAny>,
+}
+
+#[pymethods]
+impl Rainbow {
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let r = |o: &Py<PyAny>| o.bind(py).repr().map(|r| r.to_string()).unwrap_or_default();
+        format!(
+            "Rainbow(p={}, theta_deg={}, w={}, m={})",
+            r(&self.p),
+            r(&self.theta_deg),
+            r(&self.w),
+            r(&self.m)
+        )
+    }
+}
+
+fn int_out(py: Python<'_>, shape: &Option<Vec<usize>>, data: Vec<i64>) -> PyResult<Py<PyAny>> {
+    use numpy::ndarray::{ArrayD, IxDyn};
+    use numpy::IntoPyArray;
+    match shape {
+        None => Ok(data[0].into_pyobject(py)?.into_any().unbind()),
+        Some(s) => Ok(ArrayD::from_shape_vec(IxDyn(s), data)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?
+            .into_pyarray(py)
+            .into_any()
+            .unbind()),
+    }
+}
+
+fn rainbow_record(
+    py: Python<'_>,
+    shape: &Option<Vec<usize>>,
+    rows: &[(f64, go::Rainbow)],
+) -> PyResult<Rainbow> {
+    let f = |g: &dyn Fn(&go::Rainbow) -> f64| rows.iter().map(|(_, r)| g(r)).collect::<Vec<f64>>();
+    let i = |g: &dyn Fn(&go::Rainbow) -> i64| rows.iter().map(|(_, r)| g(r)).collect::<Vec<i64>>();
+    Ok(Rainbow {
+        p: int_out(py, shape, i(&|r| i64::from(r.p)))?,
+        m: real_out(py, shape, rows.iter().map(|(m, _)| *m).collect())?,
+        theta_deg: real_out(py, shape, f(&|r| r.theta_deg))?,
+        w: real_out(py, shape, f(&|r| r.w))?,
+        tau_deg: real_out(py, shape, f(&|r| r.tau_deg))?,
+        q: int_out(py, shape, i(&|r| i64::from(r.q)))?,
+        k: int_out(py, shape, i(&|r| r.k))?,
+        deviation_deg: real_out(py, shape, f(&|r| r.deviation_deg))?,
+    })
+}
+
+/// rainbow(p, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0)
+/// --
+///
+/// The rainbow of Debye order p ≥ 2 (cos²τ = (p² − m²)/(p² − 1)): its scattering angle, image
+/// position w, τ, side q, turns k and deviation. `p` and the wavelength/index may be arrays
+/// (broadcast); the fields then are arrays of that shape. Raises GlareError when an order has
+/// no rainbow (rainbows need 1 < m < p).
+#[pyfunction]
+#[pyo3(signature = (p, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0))]
+pub fn rainbow(
+    py: Python<'_>,
+    p: &Bound<'_, PyAny>,
+    wavelength_nm: Option<&Bound<'_, PyAny>>,
+    index: Option<&Bound<'_, PyAny>>,
+    medium: &str,
+    surrounding: &str,
+    temperature_c: f64,
+) -> PyResult<Rainbow> {
+    let (p_shape, ps) = integers("p", p)?;
+    let p_float: Vec<f64> = ps.iter().map(|&v| v as f64).collect();
+    let p_values: Values<f64> = match &p_shape {
+        None => Values::Scalar(p_float[0]),
+        Some(s) => Values::Array(
+            numpy::ndarray::ArrayD::from_shape_vec(numpy::ndarray::IxDyn(s), p_float)
+                .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?,
+        ),
+    };
+    let (m, _) = resolve_index(py, wavelength_nm, index, medium, surrounding, temperature_c)?;
+    let shape = broadcast_shape("p, wavelength_nm/index", &[p_values.shape(), m.shape()])?;
+    let pv = broadcast_to(&p_values, &shape);
+    let mv = broadcast_to(&m, &shape);
+    let mut rows = Vec::with_capacity(pv.len());
+    for (&p, &m) in pv.iter().zip(&mv) {
+        let order = p as u32;
+        match go::rainbow(order, m).or_py()? {
+            Some(r) => rows.push((m, r)),
+            None => {
+                return Err(invalid(
+                    "p",
+                    order,
+                    &format!(
+                        "an order with a rainbow at m = {m}: rainbows need p ≥ 2 and 1 < m < p"
+                    ),
+                ))
+            }
+        }
+    }
+    rainbow_record(py, &shape, &rows)
+}
+
+/// Rainbows, edge ray, optimal azimuth and critical angles of one m (from `glare.rainbows`).
+#[pyclass(module = "glare", frozen, get_all)]
+pub struct RainbowTable {
+    /// The real relative index.
+    pub m: f64,
+    /// One Rainbow (scalar fields) per order p = 2..pmax that has one.
+    pub rainbows: Vec<Py<Rainbow>>,
+    /// Largest scattering angle of a p = 1 ray: 2 arccos(1/m) for m > 1, 2 arccos(m) for m < 1.
+    pub edge_ray_p1_deg: f64,
+    /// 2 arccos(m/2), where orders 3k coalesce with p = 0 (None for m ≥ 2).
+    pub optimal_azimuth_deg: Option<f64>,
+    /// arcsin(m) for a bubble (m < 1), else None.
+    pub critical_angle_deg: Option<f64>,
+    /// 2 arccos(m) for a bubble (m < 1), else None.
+    pub critical_scattering_angle_deg: Option<f64>,
+    pub model: String,
+}
+
+#[pymethods]
+impl RainbowTable {
+    fn __repr__(&self) -> String {
+        format!(
+            "RainbowTable(m={}, {} rainbows, edge_ray_p1_deg={:.4}, optimal_azimuth_deg={})",
+            self.m,
+            self.rainbows.len(),
+            self.edge_ray_p1_deg,
+            self.optimal_azimuth_deg
+                .map(|v| format!("{v:.4}"))
+                .unwrap_or_else(|| "None".into())
+        )
+    }
+}
+
+/// rainbows(wavelength_nm=None, *, index=None, pmax=10, medium="water-iapws", surrounding="air", temperature_c=20.0)
+/// --
+///
+/// What `glare rainbow` prints, for one m: the rainbows of p = 2..pmax, the p = 1 edge ray, the
+/// optimal azimuth 2 arccos(m/2) and, for a bubble (m < 1), the critical angles.
+#[pyfunction]
+#[pyo3(signature = (wavelength_nm=None, *, index=None, pmax=10, medium="water-iapws", surrounding="air", temperature_c=20.0))]
+pub fn rainbows(
+    py: Python<'_>,
+    wavelength_nm: Option<&Bound<'_, PyAny>>,
+    index: Option<&Bound<'_, PyAny>>,
+    pmax: u32,
+    medium: &str,
+    surrounding: &str,
+    temperature_c: f64,
+) -> PyResult<RainbowTable> {
+    let (m, source) = resolve_index(py, wavelength_nm, index, medium, surrounding, temperature_c)?;
+    let Values::Scalar(m) = m else {
+        return Err(invalid(
+            "wavelength_nm/index",
+            "an array",
+            "one wavelength or index (use glare.rainbow(p, array) for many)",
+        ));
+    };
+    let list = go::rainbows(m, pmax).or_py()?;
+    let rainbows = list
+        .into_iter()
+        .map(|r| Py::new(py, rainbow_record(py, &None, &[(m, r)])?))
+        .collect::<PyResult<Vec<_>>>()?;
+    Ok(RainbowTable {
+        m,
+        rainbows,
+        edge_ray_p1_deg: go::edge_ray_p1_deg(m).or_py()?,
+        optimal_azimuth_deg: go::optimal_azimuth_deg(m).ok(),
+        critical_angle_deg: go::critical_angle_deg(m).or_py()?,
+        critical_scattering_angle_deg: go::critical_scattering_angle_deg(m).or_py()?,
+        model: format!(
+            "geometrical optics: rainbow cos²τ = (p² − m²)/(p² − 1), edge ray 2 arccos(1/m), \
+             optimal azimuth 2 arccos(m/2); m from {source}"
+        ),
+    })
+}
