@@ -78,7 +78,7 @@ pub fn reals(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Values<f64>> {
     if is_python_number(obj) {
         return Ok(Values::Scalar(obj.extract::<f64>()?));
     }
-    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyComplex>() {
+    if obj.is_none() || obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyComplex>() {
         return Err(type_error(
             field,
             obj,
@@ -104,7 +104,7 @@ pub fn complexes(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<Values<Complex
     if obj.is_instance_of::<PyComplex>() {
         return Ok(Values::Scalar(obj.extract::<Complex64>()?));
     }
-    if obj.is_instance_of::<PyString>() {
+    if obj.is_none() || obj.is_instance_of::<PyString>() {
         return Err(type_error(
             field,
             obj,
@@ -160,7 +160,7 @@ pub fn integers(field: &str, obj: &Bound<'_, PyAny>) -> PyResult<(Option<Vec<usi
         let v: i64 = obj.extract()?;
         return Ok((None, vec![to_index(field, v)?]));
     }
-    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyString>() {
+    if obj.is_none() || obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyString>() {
         return Err(type_error(
             field,
             obj,

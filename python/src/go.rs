@@ -111,7 +111,7 @@ pub struct GlarePoint {
     pub w: f64,
     /// Grazing angle of incidence τ, degrees.
     pub tau_deg: f64,
-    /// Grazing angle of refraction τ', degrees (None for p = 0).
+    /// Grazing angle of refraction τ', degrees (None when the ray cannot refract in: m < 1, cos τ > m).
     pub tau_prime_deg: Option<f64>,
     /// Total deviation, degrees.
     pub deviation_deg: f64,
