@@ -41,6 +41,10 @@ class Sphere:
 
 class GlarePoint:
     theta_deg: float
+    elevation_deg: float
+    scattering_angle_deg: float
+    u: Optional[float]
+    v: Optional[float]
     m: float
     p: int
     q: int
@@ -183,6 +187,8 @@ def orders(
     theta_deg: Real,
     wavelength_nm: Optional[Real] = None,
     *,
+    elevation_deg: Optional[Real] = 0.0,
+    side: str = "right",
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",
@@ -197,6 +203,8 @@ def orders(
     theta_deg: Real,
     wavelength_nm: Optional[Real] = None,
     *,
+    elevation_deg: Optional[Real] = 0.0,
+    side: str = "right",
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",

@@ -5,6 +5,7 @@ use crate::convert::{
     array1, broadcast_shape, broadcast_to, integers, invalid, real_out, reals, OrPy, Values,
 };
 use crate::medium::Media;
+use glare::geometry::{LightPosition, Side};
 use glare::go::{self, GoOptions};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -97,8 +98,17 @@ fn options(pmax: u32, threshold: f64, divergence_tolerance_deg: f64) -> PyResult
 #[pyclass(module = "glare", frozen, get_all)]
 #[derive(Clone)]
 pub struct GlarePoint {
-    /// Scattering angle θ of the light, degrees.
+    /// Azimuth θ of the light, degrees (the scattering angle when elevation_deg = 0).
     pub theta_deg: f64,
+    /// Elevation Φ of the light, degrees.
+    pub elevation_deg: f64,
+    /// Scattering angle Θ between the light and the camera: cos Θ = cos θ cos Φ, degrees.
+    pub scattering_angle_deg: f64,
+    /// Image-plane position (u, v) = w·ê in drop radii, as the camera sees the picture (u to the
+    /// right, v up; ê the trace of the scattering plane, toward the light's side). None on the
+    /// camera axis (Θ = 0° or 180°), where the glare points are rings.
+    pub u: Option<f64>,
+    pub v: Option<f64>,
     /// Real relative index used.
     pub m: f64,
     /// Debye order: chords travelled inside (0 = external reflection).
@@ -146,9 +156,17 @@ impl GlarePoint {
     }
 }
 
-fn point(theta_deg: f64, m: f64, g: go::GlarePoint) -> GlarePoint {
+fn point(light: &LightPosition, m: f64, g: go::GlarePoint) -> GlarePoint {
+    let uv = light
+        .scattering_plane()
+        .ok()
+        .map(|plane| plane.image_position(g.w));
     GlarePoint {
-        theta_deg,
+        theta_deg: light.azimuth_deg,
+        elevation_deg: light.elevation_deg,
+        scattering_angle_deg: light.scattering_angle_deg(),
+        u: uv.map(|p| p[0]),
+        v: uv.map(|p| p[1]),
         m,
         p: g.p,
         q: g.q,
@@ -165,25 +183,30 @@ fn point(theta_deg: f64, m: f64, g: go::GlarePoint) -> GlarePoint {
     }
 }
 
-/// orders(theta_deg, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=False)
+/// orders(theta_deg, wavelength_nm=None, *, elevation_deg=0.0, side="right", index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=False)
 /// --
 ///
-/// Every glare point of orders p = 0..pmax that a light at scattering angle(s) `theta_deg`
-/// makes (paper Eqs. 1–3; intensity = Fresnel × divergence factor). m is the real relative index
-/// `index`, or comes from the vacuum wavelength(s) `wavelength_nm` and the media. `theta_deg` and
-/// the wavelength/index may be arrays; they are broadcast and the points of every element are
-/// returned in C order, each carrying its theta_deg and m.
+/// Every glare point of orders p = 0..pmax that a light at azimuth `theta_deg`, elevation
+/// `elevation_deg` (Φ, tilt above the horizontal plane of camera and backlight) and `side`
+/// ("right"/"left" of the picture) makes, by geometrical optics (paper Eqs. 1–3; intensity =
+/// Fresnel × divergence factor) at the scattering angle cos Θ = cos θ cos Φ; each point carries
+/// its image-plane position (u, v). m is the real relative index `index`, or comes from the
+/// vacuum wavelength(s) `wavelength_nm` and the media. `theta_deg`, `elevation_deg` and the
+/// wavelength/index may be arrays; they are broadcast and the points of every element are
+/// returned in C order, each carrying its theta_deg, elevation_deg and m.
 ///
 /// Returns a list of GlarePoint records, or with as_arrays=True a dict of 1-D numpy arrays (one
-/// entry per point; NaN marks what GO does not define there: tau_prime_deg of p = 0, the
-/// intensities of a divergent point).
+/// entry per point; NaN marks what the record gives as None: tau_prime_deg of a ray that cannot
+/// refract in, the intensities of a divergent point, u and v on the camera axis).
 #[pyfunction]
-#[pyo3(signature = (theta_deg, wavelength_nm=None, *, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=false))]
+#[pyo3(signature = (theta_deg, wavelength_nm=None, *, elevation_deg=None, side="right", index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn orders(
     py: Python<'_>,
     theta_deg: &Bound<'_, PyAny>,
     wavelength_nm: Option<&Bound<'_, PyAny>>,
+    elevation_deg: Option<&Bound<'_, PyAny>>,
+    side: &str,
     index: Option<&Bound<'_, PyAny>>,
     medium: &str,
     surrounding: &str,
@@ -194,22 +217,42 @@ pub fn orders(
     as_arrays: bool,
 ) -> PyResult<Py<PyAny>> {
     let theta = reals("theta_deg", theta_deg)?;
+    let elevation = match elevation_deg {
+        Some(obj) => reals("elevation_deg", obj)?,
+        None => Values::Scalar(0.0),
+    };
+    let side = Side::parse("side", side).or_py()?;
     let (m, _) = resolve_index(py, wavelength_nm, index, medium, surrounding, temperature_c)?;
     let opts = options(pmax, threshold, divergence_tolerance_deg)?;
     let shape = broadcast_shape(
-        "theta_deg, wavelength_nm/index",
-        &[theta.shape(), m.shape()],
+        "theta_deg, elevation_deg, wavelength_nm/index",
+        &[theta.shape(), elevation.shape(), m.shape()],
     )?;
     let thetas = broadcast_to(&theta, &shape);
+    let elevations = broadcast_to(&elevation, &shape);
     let ms = broadcast_to(&m, &shape);
+    let lights = thetas
+        .iter()
+        .zip(&elevations)
+        .map(|(&t, &e)| {
+            // checked under this function's argument names first
+            glare::error::require_in_range("theta_deg", t, 0.0, 180.0)?;
+            glare::error::require_in_range("elevation_deg", e, -90.0, 90.0)?;
+            LightPosition::new(t, e, side)
+        })
+        .collect::<glare::Result<Vec<_>>>()
+        .or_py()?;
     let points = py
         .detach(|| {
-            thetas
+            lights
                 .par_iter()
                 .zip(ms.par_iter())
-                .map(|(&t, &m)| {
-                    go::glare_points(m, t, &opts)
-                        .map(|pts| pts.into_iter().map(|g| point(t, m, g)).collect::<Vec<_>>())
+                .map(|(light, &m)| {
+                    go::glare_points(m, light.scattering_angle_deg(), &opts).map(|pts| {
+                        pts.into_iter()
+                            .map(|g| point(light, m, g))
+                            .collect::<Vec<_>>()
+                    })
                 })
                 .collect::<glare::Result<Vec<Vec<GlarePoint>>>>()
         })
@@ -224,6 +267,10 @@ pub fn orders(
     };
     let nan = f64::NAN;
     dict.set_item("theta_deg", col(&|g| g.theta_deg))?;
+    dict.set_item("elevation_deg", col(&|g| g.elevation_deg))?;
+    dict.set_item("scattering_angle_deg", col(&|g| g.scattering_angle_deg))?;
+    dict.set_item("u", col(&|g| g.u.unwrap_or(nan)))?;
+    dict.set_item("v", col(&|g| g.v.unwrap_or(nan)))?;
     dict.set_item("m", col(&|g| g.m))?;
     dict.set_item("w", col(&|g| g.w))?;
     dict.set_item("tau_deg", col(&|g| g.tau_deg))?;

@@ -39,9 +39,12 @@ impl RelativeIndex {
     }
 }
 
+/// The particle's and the surrounding medium's index models at one temperature.
+type ModelPair = (Box<dyn RefractiveIndex>, Box<dyn RefractiveIndex>);
+
 /// The particle and surrounding models per distinct temperature (a CSV table is read once).
 pub struct Media {
-    models: HashMap<u64, (Box<dyn RefractiveIndex>, Box<dyn RefractiveIndex>)>,
+    models: HashMap<u64, ModelPair>,
 }
 
 impl Media {

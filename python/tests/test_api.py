@@ -68,6 +68,32 @@ def test_orders_records_and_arrays():
         assert none.any() and np.array_equal(np.isnan(table[key]), none), key
 
 
+def test_orders_of_an_elevated_light_in_the_image_plane():
+    # a light at azimuth θ, elevation Φ scatters at cos Θ = cos θ cos Φ; its p = 0 glare point sits
+    # where the normal bisecting camera (x̂) and light s = (−cos θ cos Φ, σ sin θ cos Φ, sin Φ)
+    # meets the sphere: (u, v) = (n_y, n_z) (the rig frame)
+    theta, phi = 110.0, 30.0
+    for side, sigma in (("right", 1.0), ("left", -1.0)):
+        pts = glare.orders(theta, 632.0, elevation_deg=phi, side=side)
+        big_theta = math.degrees(math.acos(math.cos(math.radians(theta)) * math.cos(math.radians(phi))))
+        assert all(abs(p.scattering_angle_deg - big_theta) < 1e-9 for p in pts)
+        t, f = math.radians(theta), math.radians(phi)
+        s = np.array([-math.cos(t) * math.cos(f), sigma * math.sin(t) * math.cos(f), math.sin(f)])
+        n = (np.array([1.0, 0.0, 0.0]) + s) / np.linalg.norm(np.array([1.0, 0.0, 0.0]) + s)
+        p0 = [p for p in pts if p.p == 0][0]
+        assert abs(p0.u - n[1]) < 1e-12 and abs(p0.v - n[2]) < 1e-12
+        for p in pts:
+            assert abs(math.hypot(p.u, p.v) - abs(p.w)) < 1e-12
+        # the same glare points as a light in the horizontal plane at Θ
+        flat = glare.orders(big_theta, 632.0)
+        assert [(p.p, round(p.w, 12)) for p in pts] == [(p.p, round(p.w, 12)) for p in flat]
+    assert all(p.v == 0.0 for p in glare.orders(theta, 632.0))
+    grid = glare.orders(120.0, 632.0, elevation_deg=np.array([0.0, 15.0, 30.0]), as_arrays=True)
+    assert set(grid["elevation_deg"]) == {0.0, 15.0, 30.0} and not np.any(np.isnan(grid["u"]))
+    axis = glare.orders(180.0, 632.0, as_arrays=True)
+    assert np.all(np.isnan(axis["u"]))
+
+
 def test_orders_divergent_at_the_rainbow():
     rb = glare.rainbow(2, 632.0)
     pts = glare.orders(rb.theta_deg, 632.0)

@@ -35,6 +35,8 @@ def test_glare_error_is_a_value_error():
         (lambda: glare.orders(100.0, index=1.0), ["index", "≠ 1"]),
         (lambda: glare.orders(100.0, 632.0, pmax=500), ["pmax", "500"]),
         (lambda: glare.orders(100.0, 632.0, threshold=2.0), ["threshold", "2"]),
+        (lambda: glare.orders(100.0, 632.0, elevation_deg=95.0), ["elevation_deg", "95"]),
+        (lambda: glare.orders(100.0, 632.0, side="up"), ["side", "up", "right or left"]),
         (lambda: glare.rainbow(1, 632.0), ["p", "rainbow"]),
         (lambda: glare.rainbow(2, index=0.75), ["p", "1 < m < p"]),
         (lambda: glare.rainbow(-2, 632.0), ["p", "-2"]),
