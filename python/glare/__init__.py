@@ -33,6 +33,7 @@ from ._glare import (  # noqa: F401
     Sphere,
     __version__,
     debye,
+    default_scene,
     efficiencies,
     image,
     index,
@@ -41,8 +42,10 @@ from ._glare import (  # noqa: F401
     orders,
     rainbow,
     rainbows,
+    run_scene,
     size_parameter,
     sphere,
+    study,
 )
 
 __all__ = [
@@ -59,6 +62,7 @@ __all__ = [
     "Sphere",
     "__version__",
     "debye",
+    "default_scene",
     "efficiencies",
     "image",
     "index",
@@ -67,6 +71,8 @@ __all__ = [
     "orders",
     "rainbow",
     "rainbows",
+    "run_scene",
     "size_parameter",
     "sphere",
+    "study",
 ]

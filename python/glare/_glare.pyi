@@ -5,7 +5,8 @@ typed `FloatOut`/`ComplexOut` are Python floats/complex numbers for scalar input
 of the broadcast input shape otherwise.
 """
 
-from typing import Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
+import os
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -301,3 +302,17 @@ def image(
     focal_length_mm: Optional[float] = None,
     f_number: Optional[float] = None,
 ) -> List[Image]: ...
+
+def default_scene() -> str:
+    """The built-in scene (the paper's rig) as TOML text."""
+
+def run_scene(
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    out: Union[None, str, "os.PathLike[str]"] = None,
+) -> Dict[str, Any]:
+    """Runs a scene (path, TOML text, or None for the paper rig) as `glare run` does; returns the
+    report.json dict; with out=DIR also writes the report there."""
+
+def study(study: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+    """Computes a figure study (path or TOML text) and returns its result."""

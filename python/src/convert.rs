@@ -6,7 +6,7 @@ use numpy::ndarray::{ArrayD, IxDyn};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyComplex, PyFloat, PyInt, PyString};
+use pyo3::types::{PyBool, PyComplex, PyDict, PyFloat, PyInt, PyList, PyString};
 
 pyo3::create_exception!(
     glare,
@@ -313,4 +313,46 @@ pub fn rule_text(rule: glare::mie::TermRule) -> String {
         TermRule::Wiscombe => "Wiscombe N = x + 4.05 x^(1/3) + 2".into(),
         TermRule::Fixed(n) => format!("fixed {n} terms"),
     }
+}
+
+/// A serde_json value as plain Python objects (dict, list, str, float, int, bool, None).
+pub fn json_to_py(py: Python<'_>, value: &serde_json::Value) -> PyResult<Py<PyAny>> {
+    use serde_json::Value;
+    Ok(match value {
+        Value::Null => py.None(),
+        Value::Bool(b) => PyBool::new(py, *b).to_owned().into_any().unbind(),
+        Value::Number(n) => {
+            if let Some(i) = n.as_i64() {
+                i.into_pyobject(py)?.into_any().unbind()
+            } else if let Some(u) = n.as_u64() {
+                u.into_pyobject(py)?.into_any().unbind()
+            } else {
+                PyFloat::new(py, n.as_f64().unwrap_or(f64::NAN))
+                    .into_any()
+                    .unbind()
+            }
+        }
+        Value::String(s) => PyString::new(py, s).into_any().unbind(),
+        Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(json_to_py(py, item)?)?;
+            }
+            list.into_any().unbind()
+        }
+        Value::Object(map) => {
+            let dict = PyDict::new(py);
+            for (k, v) in map {
+                dict.set_item(k, json_to_py(py, v)?)?;
+            }
+            dict.into_any().unbind()
+        }
+    })
+}
+
+/// A serialisable library result as plain Python objects (through its JSON form).
+pub fn to_py<T: serde::Serialize>(py: Python<'_>, value: &T, what: &str) -> PyResult<Py<PyAny>> {
+    let json = serde_json::to_value(value)
+        .map_err(|e| invalid(what, "the result", &format!("a serialisable result ({e})")))?;
+    json_to_py(py, &json)
 }

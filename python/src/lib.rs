@@ -12,6 +12,7 @@ mod go;
 mod image;
 mod medium;
 mod mie;
+mod scene;
 
 use pyo3::prelude::*;
 
@@ -31,6 +32,9 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(mie::efficiencies, module)?)?;
     module.add_function(wrap_pyfunction!(debye::debye, module)?)?;
     module.add_function(wrap_pyfunction!(image::image, module)?)?;
+    module.add_function(wrap_pyfunction!(scene::run_scene, module)?)?;
+    module.add_function(wrap_pyfunction!(scene::default_scene, module)?)?;
+    module.add_function(wrap_pyfunction!(scene::study, module)?)?;
     module.add_class::<medium::RelativeIndex>()?;
     module.add_class::<medium::Sphere>()?;
     module.add_class::<go::GlarePoint>()?;
