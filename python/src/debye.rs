@@ -100,7 +100,7 @@ pub fn debye(
         })
         .or_py()?;
     let k = list.len();
-    let (mut s1, mut s2) = (amp.s1, amp.s2);
+    let (mut s1, mut s2) = amp.into_rows();
     let rest1 = s1.split_off(k);
     let rest2 = s2.split_off(k);
     let (s1_out, s2_out) = if orders_shape.is_none() {

@@ -110,7 +110,7 @@ fn compute(
     criteria: &PeakCriteria,
 ) -> glare::Result<Computed> {
     let c = source.coefficients();
-    let mut setup = ImageSetup::new(c.x, theta_deg, lens);
+    let mut setup = ImageSetup::new(c.x(), theta_deg, lens);
     setup.w = w.to_vec();
     setup.tolerance = tolerance;
     let image = glare_image(&setup, source)?;
@@ -122,16 +122,21 @@ fn compute(
         let mut order_setup = setup.clone();
         order_setup.reference_intensity = Some(
             image
-                .intensity
+                .intensity()
                 .iter()
                 .fold(f64::MIN_POSITIVE, |a, v| a.max(*v)),
         );
         for (k, &p) in orders.iter().enumerate() {
-            order_images.push((p, glare_image(&order_setup, &debye.view(k)?)?.intensity));
+            order_images.push((
+                p,
+                glare_image(&order_setup, &debye.view(k)?)?
+                    .intensity()
+                    .to_vec(),
+            ));
         }
     }
     let peaks = if order_images.is_empty() {
-        find_peaks(w, &image.intensity, criteria)?
+        find_peaks(w, image.intensity(), criteria)?
             .into_iter()
             .map(|p| OrderPeak {
                 w: p.w,
@@ -144,7 +149,7 @@ fn compute(
             .iter()
             .map(|(p, v)| (*p, v.as_slice()))
             .collect();
-        attribute_peaks(w, &image.intensity, &labelled, criteria)?
+        attribute_peaks(w, image.intensity(), &labelled, criteria)?
     };
     Ok(Computed {
         theta_deg,
@@ -229,7 +234,7 @@ fn to_python(
     tolerance: f64,
 ) -> PyResult<Image> {
     let img = c.image;
-    let max = img.intensity.iter().fold(0.0f64, |a, v| a.max(*v));
+    let max = img.intensity().iter().fold(0.0f64, |a, v| a.max(*v));
     let peaks = c
         .peaks
         .iter()
@@ -244,33 +249,51 @@ fn to_python(
     for (p, v) in c.orders {
         orders.set_item(p, array1(py, v))?;
     }
+    let model = format!(
+        "Lorenz–Mie (Bohren & Huffman, kernel exp(+ixw(θ−θ0))), m = {}{:+}i; {} Mie terms; \
+         quadrature {} Gauss–Legendre panels × {} points, tolerance {:e} of the peak",
+        m.re,
+        m.im,
+        mie_terms,
+        img.panels(),
+        img.panel_order(),
+        tolerance
+    );
+    let (half_aperture_deg, window_deg) = (img.half_aperture_deg(), img.window_deg());
+    let (quadrature_points, amplitude_evaluations) =
+        (img.quadrature_points(), img.amplitude_evaluations());
+    let (error_estimate, relative_error_estimate, converged) = (
+        img.error_estimate(),
+        img.relative_error_estimate(),
+        img.converged(),
+    );
+    let w = array1(py, img.w().to_vec());
+    let amplitude_par = carray1(py, img.amplitude_par().to_vec());
+    let amplitude_perp = carray1(py, img.amplitude_perp().to_vec());
+    let (intensity, intensity_par, intensity_perp) = img.into_intensities();
     Ok(Image {
         theta_deg: c.theta_deg,
         x,
         m: pyo3::types::PyComplex::from_doubles(py, m.re, m.im)
             .into_any()
             .unbind(),
-        half_aperture_deg: img.half_aperture_deg,
-        window_deg: img.window_deg,
-        model: format!(
-            "Lorenz–Mie (Bohren & Huffman, kernel exp(+ixw(θ−θ0))), m = {}{:+}i; {} Mie terms; \
-             quadrature {} Gauss–Legendre panels × {} points, tolerance {:e} of the peak",
-            m.re, m.im, mie_terms, img.panels, img.panel_order, tolerance
-        ),
-        w: array1(py, img.w),
-        intensity: array1(py, img.intensity),
-        intensity_par: array1(py, img.intensity_par),
-        intensity_perp: array1(py, img.intensity_perp),
-        amplitude_par: carray1(py, img.amplitude_par),
-        amplitude_perp: carray1(py, img.amplitude_perp),
+        half_aperture_deg,
+        window_deg,
+        model,
+        w,
+        amplitude_par,
+        amplitude_perp,
+        intensity: array1(py, intensity),
+        intensity_par: array1(py, intensity_par),
+        intensity_perp: array1(py, intensity_perp),
         orders: orders.into_any().unbind(),
         peaks,
-        quadrature_points: img.quadrature_points,
-        amplitude_evaluations: img.amplitude_evaluations,
+        quadrature_points,
+        amplitude_evaluations,
         mie_terms,
-        error_estimate: img.error_estimate,
-        relative_error_estimate: img.relative_error_estimate,
-        converged: img.converged,
+        error_estimate,
+        relative_error_estimate,
+        converged,
     })
 }
 

@@ -174,12 +174,12 @@ pub fn mie(
         qpr: e.qpr,
         g: e.g,
         terms: c.terms(),
-        wiscombe_terms: c.wiscombe_terms,
+        wiscombe_terms: c.wiscombe_terms(),
         error_estimate: sol.error_estimate,
-        tail_bound: c.tail_bound,
-        rounding_bound: c.rounding_bound,
-        a: carray1(py, c.a[..c.terms()].to_vec()),
-        b: carray1(py, c.b[..c.terms()].to_vec()),
+        tail_bound: c.tail_bound(),
+        rounding_bound: c.rounding_bound(),
+        a: carray1(py, c.a().to_vec()),
+        b: carray1(py, c.b().to_vec()),
         model: format!(
             "Lorenz–Mie, Bohren & Huffman (1983) conventions: m = n + ik, exp(-iωt), S1/S2 per BH \
              (4.74); terms: {}; error_estimate = max over angles |S - S_exact| / max |S| from tail \
