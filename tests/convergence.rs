@@ -61,7 +61,8 @@ fn image_errors_fall_and_the_estimate_bounds_the_error() {
 
 #[test]
 fn image_bad_input_names_the_field() {
-    let cases: Vec<(Box<dyn Fn(&mut ImageConvergenceRequest)>, &str)> = vec![
+    type Change = Box<dyn Fn(&mut ImageConvergenceRequest)>;
+    let cases: Vec<(Change, &str)> = vec![
         (Box::new(|r| r.max_wavelengths = 6), "max-wavelengths"),
         (Box::new(|r| r.half_aperture_deg = 0.0), "half_aperture_deg"),
         (Box::new(|r| r.max_order = 99), "max-order"),

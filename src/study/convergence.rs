@@ -74,7 +74,7 @@ pub fn mie_convergence(
     // Reference: the default (full-precision) cut plus 10 x^{1/3} + 30 more terms.
     let default_c = mie::coefficients(x, m, TermRule::default())?;
     let n_default = default_c.terms();
-    let n_wiscombe = default_c.wiscombe_terms;
+    let n_wiscombe = default_c.wiscombe_terms();
     let n_ref = n_default + (10.0 * x.cbrt()) as usize + 30;
     let reference = mie::coefficients(x, m, TermRule::Fixed(n_ref))?;
     let n_ref = reference.terms();
@@ -244,17 +244,17 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
     let mut fine = setup.clone();
     fine.tolerance = 1e-10;
     let adaptive = glare_image(&fine, &mie)?;
-    fine.fixed_panels = Some(2 * adaptive.panels);
+    fine.fixed_panels = Some(2 * adaptive.panels());
     let reference = glare_image(&fine, &mie)?;
     let mut quadrature = Vec::new();
-    let mut panels = (adaptive.panels / 12).max(1);
-    while 2 * panels <= 3 * adaptive.panels {
+    let mut panels = (adaptive.panels() / 12).max(1);
+    while 2 * panels <= 3 * adaptive.panels() {
         let mut s = setup.clone();
         s.fixed_panels = Some(panels);
         let (img, time_s) = timed(|| glare_image(&s, &mie))?;
         quadrature.push(ConvergencePoint {
-            n: img.quadrature_points,
-            error: relative_error(&img.intensity, &reference.intensity),
+            n: img.quadrature_points(),
+            error: relative_error(img.intensity(), reference.intensity()),
             time_s,
         });
         panels = (panels * 4).div_ceil(3).max(panels + 1);
@@ -266,7 +266,7 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
     order_setup.tolerance = 1e-8;
     order_setup.reference_intensity = Some(
         reference
-            .intensity
+            .intensity()
             .iter()
             .fold(f64::MIN_POSITIVE, |a, v| a.max(*v)),
     );
@@ -280,8 +280,8 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
         let (img, t): (GlareImage, f64) = timed(|| glare_image(&order_setup, &source))?;
         elapsed += t;
         for k in 0..w_len {
-            sum_par[k] += img.amplitude_par[k];
-            sum_perp[k] += img.amplitude_perp[k];
+            sum_par[k] += img.amplitude_par()[k];
+            sum_perp[k] += img.amplitude_perp()[k];
         }
         let intensity: Vec<f64> = sum_par
             .iter()
@@ -290,7 +290,7 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
             .collect();
         orders.push(ConvergencePoint {
             n: p,
-            error: relative_error(&intensity, &reference.intensity),
+            error: relative_error(&intensity, reference.intensity()),
             time_s: elapsed,
         });
     }
@@ -310,7 +310,7 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
             let source = MieAmplitudes::new(xl, r.m_relative, TermRule::default())?;
             let mut s = spectral_setup.clone();
             s.x = xl;
-            Ok(glare_image(&s, &source)?.intensity)
+            Ok(glare_image(&s, &source)?.intensity().to_vec())
         })?);
     }
     let level_image = |intervals: usize| -> Result<(Vec<f64>, f64)> {
@@ -344,20 +344,20 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
         x,
         m: [rel.m_relative.re, rel.m_relative.im],
         index_model: rel.model,
-        mie_terms: mie.coefficients().a.len(),
+        mie_terms: mie.coefficients().a().len(),
         half_aperture_deg: request.half_aperture_deg,
-        panel_order: reference.panel_order,
+        panel_order: reference.panel_order(),
         quadrature,
         orders,
         wavelengths,
         default_run: DefaultRun {
-            quadrature_points: default_img.quadrature_points,
-            error: relative_error(&default_img.intensity, &reference.intensity),
-            error_estimate: default_img.relative_error_estimate,
+            quadrature_points: default_img.quadrature_points(),
+            error: relative_error(default_img.intensity(), reference.intensity()),
+            error_estimate: default_img.relative_error_estimate(),
             time_s: default_t,
         },
-        reference_quadrature_points: reference.quadrature_points,
-        reference_panels: 2 * adaptive.panels,
+        reference_quadrature_points: reference.quadrature_points(),
+        reference_panels: 2 * adaptive.panels(),
         reference_wavelengths: finest + 1,
         spectral_trimmed_fraction: dropped,
     })

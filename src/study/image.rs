@@ -235,7 +235,7 @@ fn monochromatic(request: &ImageRequest, mut setup: ImageSetup) -> Result<ImageR
         // each order to the tolerance of the total image's peak, not of its own
         let mut order_setup = setup.clone();
         order_setup.reference_intensity = Some(
-            img.intensity
+            img.intensity()
                 .iter()
                 .fold(f64::MIN_POSITIVE, |m, v| m.max(*v)),
         );
@@ -243,29 +243,29 @@ fn monochromatic(request: &ImageRequest, mut setup: ImageSetup) -> Result<ImageR
             let order_image = glare_image(&order_setup, &debye.view(k)?)?;
             orders.push(OrderImage {
                 p,
-                intensity: order_image.intensity,
+                intensity: order_image.intensity().to_vec(),
             });
         }
     }
     Ok(ImageResult {
         theta_deg: request.theta_deg,
         x,
-        half_aperture_deg: img.half_aperture_deg,
+        half_aperture_deg: img.half_aperture_deg(),
         model: format!(
             "Lorenz–Mie (Bohren & Huffman, kernel exp(+ixw(θ−θ0))), m = {}{:+}i, {}; {} Mie terms; \
              quadrature {} Gauss–Legendre panels × {} points, tolerance {:e} of the peak",
-            m.re, m.im, sphere_model, c.a.len(), img.panels, img.panel_order, setup.tolerance
+            m.re, m.im, sphere_model, c.a().len(), img.panels(), img.panel_order(), setup.tolerance
         ),
-        w: img.w,
-        intensity: img.intensity,
-        intensity_par: img.intensity_par,
-        intensity_perp: img.intensity_perp,
+        w: img.w().to_vec(),
+        intensity: img.intensity().to_vec(),
+        intensity_par: img.intensity_par().to_vec(),
+        intensity_perp: img.intensity_perp().to_vec(),
         peaks: Vec::new(),
-        quadrature_points: img.quadrature_points,
-        amplitude_evaluations: img.amplitude_evaluations,
-        error_estimate: img.error_estimate,
-        relative_error_estimate: img.relative_error_estimate,
-        window_deg: img.window_deg,
+        quadrature_points: img.quadrature_points(),
+        amplitude_evaluations: img.amplitude_evaluations(),
+        error_estimate: img.error_estimate(),
+        relative_error_estimate: img.relative_error_estimate(),
+        window_deg: img.window_deg(),
         spectral: None,
         orders,
     })
@@ -335,7 +335,7 @@ fn spectral(
         let total = glare_image(&s, &MieAmplitudes::new(x, m, TermRule::default())?)?;
         part_setup.reference_intensity = Some(
             total
-                .intensity
+                .intensity()
                 .iter()
                 .fold(f64::MIN_POSITIVE, |a, v| a.max(*v)),
         );
