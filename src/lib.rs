@@ -5,6 +5,10 @@
 //! live in [`units`] and are shared by every module; the rig's 3D frame (camera on +x, z up,
 //! lights at azimuth θ, elevation Φ and side, image plane (u, v) = (y, z), scattering angle
 //! cos Θ = cos θ cos Φ, the sessile cap n_z ≥ cos γ, the pinhole camera) lives in [`geometry`].
+//! [`rig`] carries the optics into that frame: every GO glare point of a light at (θ, Φ, side)
+//! at its image-plane position (u, v) = w·ê, its ray path on the sphere and its status on a
+//! sessile cap (on the drop, off the cap, lost to the substrate); the placement of the lights in
+//! (θ, Φ) from the receding contact angle; and the alignment sensitivity inside the ±2° box.
 //!
 //! Data flows one way: scene → plan → compute → results → report/plot. No physics module reads
 //! files, prints, or knows about the command line.
@@ -19,6 +23,7 @@ pub mod go;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod rig;
 pub mod scene;
 pub mod spectrum;
 pub mod study;

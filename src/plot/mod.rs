@@ -40,6 +40,55 @@ pub enum SeriesStyle {
     Line,
     /// Filled circles, radius from `point_radii` or 3 px.
     Points,
+    /// Markers of one shape, filled or open, radius from `point_radii` or 5 px.
+    Marker { shape: MarkerShape, filled: bool },
+}
+
+/// Marker shapes (to tell series apart beyond colour, e.g. Debye orders).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerShape {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    Cross,
+    Plus,
+}
+
+impl MarkerShape {
+    /// The i-th shape, cycled.
+    pub fn nth(i: usize) -> MarkerShape {
+        const SHAPES: [MarkerShape; 6] = [
+            MarkerShape::Circle,
+            MarkerShape::Triangle,
+            MarkerShape::Square,
+            MarkerShape::Diamond,
+            MarkerShape::Cross,
+            MarkerShape::Plus,
+        ];
+        SHAPES[i % SHAPES.len()]
+    }
+}
+
+/// An approximate sRGB colour of a spectral line of vacuum wavelength `nm` (a piecewise-linear
+/// fit of the visible spectrum, Bruton 1996), dimmed toward the ends; grey outside 380–780 nm.
+pub fn wavelength_rgb(nm: f64) -> Rgb {
+    let (r, g, b) = match nm {
+        x if (380.0..440.0).contains(&x) => ((440.0 - x) / 60.0, 0.0, 1.0),
+        x if (440.0..490.0).contains(&x) => (0.0, (x - 440.0) / 50.0, 1.0),
+        x if (490.0..510.0).contains(&x) => (0.0, 1.0, (510.0 - x) / 20.0),
+        x if (510.0..580.0).contains(&x) => ((x - 510.0) / 70.0, 1.0, 0.0),
+        x if (580.0..645.0).contains(&x) => (1.0, (645.0 - x) / 65.0, 0.0),
+        x if (645.0..=780.0).contains(&x) => (1.0, 0.0, 0.0),
+        _ => return Rgb(128, 128, 128),
+    };
+    // Darker than the pure hue so that lines and markers read on white.
+    let scale = 200.0;
+    Rgb(
+        (r * scale).round() as u8,
+        (g * scale * 0.8).round() as u8,
+        (b * scale).round() as u8,
+    )
 }
 
 /// One data series.
@@ -98,6 +147,8 @@ pub struct Figure {
     pub vlines: Vec<VLine>,
     /// Pixel size (width, height) of the whole image when rendered alone.
     pub size: (u32, u32),
+    /// One data unit is as long on x as on y (pictures of the drop); the ranges are widened to fit.
+    pub equal_aspect: bool,
 }
 
 impl Figure {
@@ -117,6 +168,7 @@ impl Figure {
             series: Vec::new(),
             vlines: Vec::new(),
             size: (1000, 650),
+            equal_aspect: false,
         }
     }
 }
@@ -321,6 +373,113 @@ fn tick_label(v: f64, log: bool, span: f64) -> String {
     }
 }
 
+/// Widens the x or y range so that one unit has the same length in pixels on both axes (the
+/// plotting area is what [`draw_figure`]'s chart builder leaves: margin, title, label areas).
+fn equal_aspect<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    xr: (f64, f64),
+    yr: (f64, f64),
+    title_size: u32,
+    label_size: u32,
+) -> Result<((f64, f64), (f64, f64))>
+where
+    DB::ErrorType: 'static,
+{
+    let (w, h) = area.dim_in_pixel();
+    let (_, text_h) = area
+        .estimate_text_size(&fig.title, &(FONT, title_size).into_text_style(area))
+        .map_err(plot_error)?;
+    let title_h = text_h as f64 + 2.0 * (text_h as f64 / 2.0).min(5.0);
+    let plot_w = w as f64 - 24.0 - 4.0 * label_size as f64;
+    let plot_h = h as f64 - 24.0 - title_h - 3.0 * label_size as f64;
+    if plot_w <= 1.0 || plot_h <= 1.0 {
+        return Ok((xr, yr));
+    }
+    let (sx, sy) = ((xr.1 - xr.0) / plot_w, (yr.1 - yr.0) / plot_h);
+    Ok(if sx > sy {
+        let half = 0.5 * sx * plot_h;
+        let mid = 0.5 * (yr.0 + yr.1);
+        (xr, (mid - half, mid + half))
+    } else {
+        let half = 0.5 * sy * plot_w;
+        let mid = 0.5 * (xr.0 + xr.1);
+        ((mid - half, mid + half), yr)
+    })
+}
+
+/// Markers of one shape at (x, y, radius in px), with one legend entry.
+fn draw_markers<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    points: &[(f64, f64, i32)],
+    shape: MarkerShape,
+    filled: bool,
+    color: RGBColor,
+    label: &str,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    if points.is_empty() {
+        return Ok(());
+    }
+    let style = if filled {
+        color.filled()
+    } else {
+        color.stroke_width(2)
+    };
+    let line = color.stroke_width(2);
+    let closed = |r: i32, corners: &[(i32, i32)]| {
+        let mut path: Vec<(i32, i32)> = corners.iter().map(|&(a, b)| (a * r, b * r)).collect();
+        path.push(path[0]);
+        path
+    };
+    // The same element built at data coordinates (the markers) and at pixels (the legend).
+    macro_rules! series {
+        (|$c:ident, $r:ident| $body:expr) => {{
+            let ann = chart
+                .draw_series(points.iter().map(|&(x, y, $r)| {
+                    let $c = (x, y);
+                    $body
+                }))
+                .map_err(plot_error)?;
+            if !label.is_empty() {
+                ann.label(label.to_string()).legend(move |(x, y)| {
+                    let ($c, $r): ((i32, i32), i32) = ((x + 9, y), 5);
+                    $body
+                });
+            }
+        }};
+    }
+    match shape {
+        MarkerShape::Circle => series!(|c, r| Circle::new(c, r, style)),
+        MarkerShape::Square if filled => {
+            series!(|c, r| EmptyElement::at(c) + Rectangle::new([(-r, -r), (r, r)], style))
+        }
+        MarkerShape::Square => series!(|c, r| EmptyElement::at(c)
+            + PathElement::new(closed(r, &[(-1, -1), (1, -1), (1, 1), (-1, 1)]), line)),
+        MarkerShape::Triangle if filled => series!(|c, r| TriangleMarker::new(c, r + 1, style)),
+        MarkerShape::Triangle => series!(|c, r| EmptyElement::at(c)
+            + PathElement::new(closed(r + 1, &[(0, -1), (1, 1), (-1, 1)]), line)),
+        MarkerShape::Diamond if filled => series!(|c, r| EmptyElement::at(c)
+            + Polygon::new(
+                vec![(0, -r - 1), (r + 1, 0), (0, r + 1), (-r - 1, 0)],
+                style
+            )),
+        MarkerShape::Diamond => series!(|c, r| EmptyElement::at(c)
+            + PathElement::new(closed(r + 1, &[(0, -1), (1, 0), (0, 1), (-1, 0)]), line)),
+        MarkerShape::Cross => series!(|c, r| Cross::new(c, r, line)),
+        MarkerShape::Plus => series!(|c, r| EmptyElement::at(c)
+            + PathElement::new(vec![(-r, 0), (r, 0)], line)
+            + PathElement::new(vec![(0, -r), (0, r)], line)),
+    }
+    Ok(())
+}
+
 fn draw_figure<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -342,6 +501,11 @@ where
     let (w, _) = area.dim_in_pixel();
     let title_size = (w as f64 / 45.0).clamp(14.0, 26.0) as u32;
     let label_size = (w as f64 / 60.0).clamp(12.0, 20.0) as u32;
+    let (xr, yr) = if fig.equal_aspect {
+        equal_aspect(area, fig, xr, yr, title_size, label_size)?
+    } else {
+        (xr, yr)
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(&fig.title, (FONT, title_size))
         .margin(12)
@@ -426,6 +590,7 @@ where
                 }
                 !first
             }
+            SeriesStyle::Marker { .. } => false,
             SeriesStyle::Points => {
                 let radii = series.point_radii.as_ref();
                 let circles: Vec<Circle<(f64, f64), i32>> = mapped
@@ -451,6 +616,25 @@ where
                 any
             }
         };
+        if let SeriesStyle::Marker { shape, filled } = series.style {
+            let points: Vec<(f64, f64, i32)> = mapped
+                .iter()
+                .enumerate()
+                .filter_map(|(i, p)| {
+                    let r = series
+                        .point_radii
+                        .as_ref()
+                        .and_then(|r| r.get(i))
+                        .copied()
+                        .filter(|r| r.is_finite())
+                        .unwrap_or(5.0)
+                        .clamp(1.0, 40.0);
+                    p.filter(|&(x, y)| x >= xr.0 && x <= xr.1 && y >= yr.0 && y <= yr.1)
+                        .map(|(x, y)| (x, y, r.round() as i32))
+                })
+                .collect();
+            draw_markers(&mut chart, &points, shape, filled, color, &series.label)?;
+        }
         let _ = legend_drawn;
     }
     if fig.series.iter().any(|s| !s.label.is_empty()) {

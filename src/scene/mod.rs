@@ -4,7 +4,7 @@
 //! A scene says what it wants; validation happens here, once, with errors that name the field.
 
 use crate::error::{require_in_range, require_positive, GlareError, Result};
-use crate::geometry::{LightPosition, PinholeCamera, Side};
+use crate::geometry::{LightPosition, PinholeCamera, Side, SphericalCap};
 use serde::{Deserialize, Serialize};
 
 /// The particle: a drop (or a bubble, with `medium = "air"` and a liquid surrounding).
@@ -15,6 +15,72 @@ pub struct Droplet {
     pub diameter_mm: f64,
     /// Refractive-index model name (see `glare index --list`).
     pub medium: String,
+    /// Contact angle γ of a sessile drop on a horizontal substrate, degrees in (0, 180): the drop
+    /// is the spherical cap whose outward normals make ≤ γ with the vertical. Absent: a free
+    /// sphere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle_deg: Option<f64>,
+    /// Minimum receding contact angle γ_r (≤ γ) the drop reaches during the experiment: the
+    /// placement keeps the p = 0 glare points on the drop down to it (paper section 4.1).
+    /// Absent: γ_r = γ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receding_contact_angle_deg: Option<f64>,
+}
+
+impl Droplet {
+    /// The sessile cap of contact angle γ, or `None` for a free sphere.
+    pub fn cap(&self) -> Result<Option<SphericalCap>> {
+        self.contact_angle_deg.map(SphericalCap::new).transpose()
+    }
+
+    /// The receding contact angle the placement must allow for: γ_r, else γ; `None` for a free
+    /// sphere.
+    pub fn design_contact_angle_deg(&self) -> Option<f64> {
+        self.receding_contact_angle_deg.or(self.contact_angle_deg)
+    }
+
+    /// Checks γ in (0°, 180°), γ_r in (0°, γ], and that γ_r comes with γ.
+    pub fn validate_contact_angles(&self) -> Result<()> {
+        let open = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 && v < 180.0 {
+                Ok(())
+            } else {
+                Err(GlareError::invalid(
+                    field,
+                    v,
+                    "an angle in (0, 180) degrees",
+                ))
+            }
+        };
+        if let Some(g) = self.contact_angle_deg {
+            open("droplet.contact_angle_deg", g)?;
+        }
+        if let Some(r) = self.receding_contact_angle_deg {
+            open("droplet.receding_contact_angle_deg", r)?;
+            match self.contact_angle_deg {
+                None => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        "a receding contact angle together with droplet.contact_angle_deg \
+                         (a free sphere has no contact line)",
+                    ))
+                }
+                Some(g) if r > g => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        format!(
+                            "an angle ≤ the contact angle droplet.contact_angle_deg = {g}° \
+                             (the contact angle recedes from γ down to γ_r)"
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A light source. `azimuth_deg` is the paper's azimuth: the scattering angle between the light's
@@ -142,6 +208,8 @@ impl Scene {
             droplet: Droplet {
                 diameter_mm: 2.0,
                 medium: "water-iapws".into(),
+                contact_angle_deg: None,
+                receding_contact_angle_deg: None,
             },
             surrounding: "air".into(),
             lights: vec![
@@ -211,6 +279,7 @@ impl Scene {
     /// Checks every field against its documented domain.
     pub fn validate(&self) -> Result<()> {
         require_positive("droplet.diameter_mm", self.droplet.diameter_mm)?;
+        self.droplet.validate_contact_angles()?;
         require_in_range("temperature_c", self.temperature_c, -50.0, 500.0)?;
         if self.lights.is_empty() {
             return Err(GlareError::invalid(
