@@ -23,6 +23,7 @@ pub mod go;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod report;
 pub mod rig;
 pub mod scene;
 pub mod spectrum;

@@ -85,7 +85,10 @@ pub fn elevation_min_deg(
     receding_contact_angle_deg: f64,
 ) -> Result<Option<f64>> {
     require_in_range("scattering_angle_deg", scattering_angle_deg, 0.0, 180.0)?;
-    open_angle("receding_contact_angle_deg", receding_contact_angle_deg)?;
+    crate::scene::limits::contact_angle_deg(
+        "receding_contact_angle_deg",
+        receding_contact_angle_deg,
+    )?;
     let half = 0.5 * deg_to_rad(scattering_angle_deg);
     let sin_phi = 2.0 * half.sin() * deg_to_rad(receding_contact_angle_deg).cos();
     if sin_phi > 1.0 {
@@ -95,18 +98,6 @@ pub fn elevation_min_deg(
     // Θ is reachable at Φ only when |cos Θ| ≤ cos Φ; below −reach every reachable Φ qualifies.
     let reach = max_elevation_for(scattering_angle_deg);
     Ok((phi <= reach + 1e-9).then_some(phi.max(-reach)))
-}
-
-fn open_angle(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 && v < 180.0 {
-        Ok(v)
-    } else {
-        Err(GlareError::invalid(
-            field,
-            v,
-            "an angle in (0, 180) degrees",
-        ))
-    }
 }
 
 /// Highest elevation at which some azimuth reaches Θ: `90° − |90° − Θ|`.
