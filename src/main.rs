@@ -24,6 +24,11 @@ enum Command {
     /// The main job: run a scene (default: the paper's rig) and write report and plots.
     #[command(after_help = "Example:\n  glare run --out glare-report")]
     Run(cli::run::RunArgs),
+    /// Where to put the lateral lights in (θ, Φ) for a scene's (sessile) drop, with reasoning.
+    #[command(
+        after_help = "Examples:\n  glare recommend\n  glare recommend scene.toml --json\n  glare recommend --plot elevation.png --plot-uv camera.png"
+    )]
+    Recommend(cli::recommend::RecommendArgs),
     /// Refractive index of a medium, and relative to its surrounding.
     #[command(
         after_help = "Examples:\n  glare index --wavelength 632 --temperature 20 --json\n  glare index --list"
@@ -73,6 +78,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => cli::run::run(args),
+        Command::Recommend(args) => cli::recommend::run(args),
         Command::Index(args) => cli::index::run(args),
         Command::Orders(args) => cli::orders::run(args),
         Command::Rainbow(args) => cli::rainbow::run(args),

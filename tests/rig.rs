@@ -468,16 +468,13 @@ fn elevation_closed_forms() {
     }
 }
 
+/// The default scene is the paper's sessile drop with the experiment's lights.
 fn paper_scene() -> Scene {
-    let text = Scene::paper_rig().to_toml().replace(
-        "medium = \"water-iapws\"",
-        "medium = \"water-iapws\"\ncontact_angle_deg = 80.0\nreceding_contact_angle_deg = 66.0",
-    );
-    let mut scene = Scene::from_toml(&text, "paper").unwrap();
-    for (l, side) in scene.lights.iter_mut().zip([Side::Right, Side::Left]) {
-        l.azimuth_deg = 95.0;
-        l.elevation_deg = 45.0;
-        l.side = side;
+    let scene = Scene::paper_rig();
+    assert_eq!(scene.droplet.contact_angle_deg, Some(80.0));
+    assert_eq!(scene.droplet.receding_contact_angle_deg, Some(66.0));
+    for (l, side) in scene.lights.iter().zip([Side::Right, Side::Left]) {
+        assert_eq!((l.azimuth_deg, l.elevation_deg, l.side), (95.0, 45.0, side));
     }
     scene
 }
@@ -595,13 +592,18 @@ fn recommendation_for_the_papers_sessile_drop() {
 
 #[test]
 fn free_sphere_and_impossible_drops() {
-    let scene = Scene::paper_rig();
+    let mut scene = Scene::paper_rig();
+    scene.droplet.contact_angle_deg = None;
+    scene.droplet.receding_contact_angle_deg = None;
+    for l in &mut scene.lights {
+        l.side = Side::Right;
+    }
     let rec = rig::recommend(&scene).unwrap();
     for l in &rec.lights {
         assert_eq!(l.elevation_min_deg, None);
         assert_eq!(l.elevation_deg, Some(0.0));
         let sep = l.separation_radii.unwrap();
-        // Red and green both on the right in the old rig: the partner is the mirror image.
+        // Red and green both on the right: the partner is the mirror image.
         assert!((sep - 2.0 * (0.5 * l.scattering_angle_deg.to_radians()).cos()).abs() < 1e-12);
     }
     // Hydrophilic: γ_r below Θ/2 cannot be held at any elevation; reported, not invented.

@@ -4,9 +4,14 @@ use super::{figures, file_stem, require_finite, Artifact};
 use crate::error::Result;
 use crate::go::GlarePoint;
 use crate::plot::{self, ImageFormat};
+use crate::rig::{self, DropStatus};
 use crate::study::{self, SceneResult};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
+
+/// The placement plots (separation/visibility against Φ; what the camera sees).
+const PLACEMENT_PLOT: &str = "placement_elevation.png";
+const CAMERA_VIEW_PLOT: &str = "camera_view.png";
 
 /// Within this distance in w a glare point is inside the p = 0 spot (its width across a 3.6°
 /// aperture is ≈ ±0.02, "a glare spot is not a point").
@@ -67,6 +72,14 @@ pub fn scene_plots(result: &SceneResult) -> Result<Vec<Artifact>> {
             bytes: plot::render_grid(&figures, spec.columns, spec.plot_size, ImageFormat::Png)?,
         });
     }
+    out.push(Artifact {
+        name: PLACEMENT_PLOT.into(),
+        bytes: rig::figures::render_elevation_figures(&result.placement, ImageFormat::Png)?,
+    });
+    out.push(Artifact {
+        name: CAMERA_VIEW_PLOT.into(),
+        bytes: rig::figures::render_recommendation_views(&result.placement, ImageFormat::Png)?,
+    });
     let leds: Vec<(f64, String)> = result
         .lights
         .iter()
@@ -157,17 +170,19 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
     );
     let _ = writeln!(
         md,
-        "| light | λ peak (vacuum) | FWHM | azimuth θ | elevation Φ | n drop | n surrounding | m | x |\n|---|---|---|---|---|---|---|---|---|"
+        "| light | λ peak (vacuum) | FWHM | azimuth θ | elevation Φ | side | scattering angle Θ | n drop | n surrounding | m | x |\n|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in results {
         let _ = writeln!(
             md,
-            "| {} | {} nm | {} nm | {}° | {}° | {:.7} | {:.8} | {:.7} | {:.1} |",
+            "| {} | {} nm | {} nm | {}° | {}° | {} | {:.2}° | {:.7} | {:.8} | {:.7} | {:.1} |",
             r.light.name,
             r.light.peak_nm,
             r.light.fwhm_nm,
             r.light.azimuth_deg,
             r.light.elevation_deg,
+            r.light.side,
+            r.scattering_angle_deg,
             r.n_particle,
             r.n_surrounding,
             r.m_relative,
@@ -178,20 +193,48 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
         let _ = writeln!(md, "\nIndex models: {}\n", first.model);
     }
 
-    let _ = writeln!(md, "## Placement recommendation\n");
+    match (
+        scene.droplet.contact_angle_deg,
+        scene.droplet.receding_contact_angle_deg,
+    ) {
+        (Some(g), r) => {
+            let _ = writeln!(
+                md,
+                "Sessile drop on a horizontal substrate: contact angle γ = {g}°, receding to γ_r = {}°.\n",
+                r.unwrap_or(g)
+            );
+        }
+        (None, _) => {
+            let _ = writeln!(md, "Free sphere (no contact angle).\n");
+        }
+    }
+    let placement_plots: Vec<String> = plots
+        .iter()
+        .filter(|p| [PLACEMENT_PLOT, CAMERA_VIEW_PLOT].contains(&p.as_str()))
+        .cloned()
+        .collect();
+    md.push_str(&rig::report::markdown(
+        &result.placement,
+        "##",
+        &placement_plots,
+    ));
+    let _ = writeln!(
+        md,
+        "\n### Orders around the optimal scattering angle (Θ_opt ± {tolerance}°, free sphere)\n"
+    );
     for r in results {
         match r.optimal_azimuth_deg {
             Some(opt) => {
                 let _ = writeln!(
                     md,
-                    "- **{}** ({} nm): put the light at azimuth **θ = {:.2}°**, where the p = 3 ray runs an \
-                     equilateral triangle and orders 3k coalesce with p = 0: one clean glare point per side.",
+                    "- **{}** ({} nm): Θ_opt = {:.2}°, where the p = 3 ray runs an equilateral \
+                     triangle and orders 3k coalesce with p = 0: one clean glare point per side.",
                     r.light.name, r.light.peak_nm, opt
                 );
                 for at in &r.placement {
                     let _ = writeln!(
                         md,
-                        "  - at θ = {:.2}°: visible {}",
+                        "  - at Θ = {:.2}°: visible {}",
                         at.theta_deg,
                         visible_list(&at.glare_points)
                     );
@@ -200,7 +243,7 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
             None => {
                 let _ = writeln!(
                     md,
-                    "- **{}**: no optimal azimuth (m = {:.5} outside 0 < m < 2).",
+                    "- **{}**: no optimal scattering angle (m = {:.5} outside 0 < m < 2).",
                     r.light.name, r.m_relative
                 );
             }
@@ -213,8 +256,8 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
         ) {
             let _ = writeln!(
                 md,
-                "\nThe colour difference of the optimal azimuth ({} − {}) is {:.2}°, small against the rig's ±{}° \
-                 alignment tolerance (paper section 4.1).",
+                "\nThe colour difference of the optimal scattering angle ({} − {}) is {:.2}°, small \
+                 against the rig's ±{} alignment tolerance (paper section 4.1).",
                 results[0].light.name, results[1].light.name, a - b, tolerance
             );
         }
@@ -287,14 +330,19 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
     }
 
     if scene.outputs.glare_points {
-        let _ = writeln!(md, "\n## Glare points at each light's azimuth\n");
+        let _ = writeln!(md, "\n## Glare points of each light as set\n");
         for r in results {
             let _ = writeln!(
                 md,
-                "### {} at θ = {}°\n\n| p | q | k | w | τ [°] | τ' [°] | rel. intensity | visible |\n|---|---|---|---|---|---|---|---|",
-                r.light.name, r.light.azimuth_deg
+                "### {} at θ = {}°, Φ = {}°, {} (Θ = {:.2}°)\n\n| p | q | k | w | (u, v) | τ [°] | τ' [°] | rel. intensity | on the drop | visible |\n|---|---|---|---|---|---|---|---|---|---|",
+                r.light.name,
+                r.light.azimuth_deg,
+                r.light.elevation_deg,
+                r.light.side,
+                r.scattering_angle_deg
             );
-            for g in &r.glare_points_at_azimuth {
+            for placed in &r.image_plane.glare_points {
+                let g = &placed.go;
                 let rel = if g.divergent {
                     "divergent (rainbow)".to_string()
                 } else {
@@ -304,14 +352,21 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
                 };
                 let _ = writeln!(
                     md,
-                    "| {} | {:+} | {} | {:+.4} | {:.3} | {} | {} | {} |",
+                    "| {} | {:+} | {} | {:+.4} | ({:+.4}, {:+.4}) | {:.3} | {} | {} | {} | {} |",
                     g.p,
                     g.q,
                     g.k,
                     g.w,
+                    placed.uv[0],
+                    placed.uv[1],
                     g.tau_deg,
                     fmt_opt(g.tau_prime_deg, 3),
                     rel,
+                    match placed.status {
+                        DropStatus::OnDrop => "yes",
+                        DropStatus::OffCap => "no: below the contact line",
+                        DropStatus::Substrate => "no: meets the substrate",
+                    },
                     if g.visible { "yes" } else { "no" }
                 );
             }
@@ -321,7 +376,7 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
 
     let _ = writeln!(
         md,
-        "## Which orders appear where (the paper's azimuth sweep, Figs. 8–10)\n"
+        "## Which orders appear where (the paper's azimuth sweep, Figs. 8–10: Φ = 0, a free sphere)\n"
     );
     let mut header = "| θ |".to_string();
     let mut rule = "|---|".to_string();
@@ -347,7 +402,7 @@ pub fn scene_markdown(result: &SceneResult, plots: &[String]) -> String {
         );
     }
     let _ = writeln!(md, "\n## Plots\n");
-    for p in plots {
+    for p in plots.iter().filter(|p| !placement_plots.contains(p)) {
         let _ = writeln!(md, "![{p}]({p})\n");
     }
     md
@@ -432,7 +487,33 @@ pub fn scene_summary(result: &SceneResult) -> String {
             fmt_opt(r.optimal_azimuth_deg, 2) + "°"
         );
     }
-    let _ = writeln!(out, "\nvisible glare points (GO) over the azimuth sweep:");
+    let rec = &result.placement;
+    let _ = writeln!(
+        out,
+        "\nplacement ({}, ±{}°):",
+        match (rec.contact_angle_deg, rec.receding_contact_angle_deg) {
+            (Some(g), Some(r)) => format!("sessile drop γ = {g}°, γ_r = {r}°"),
+            _ => "free sphere".to_string(),
+        },
+        rec.alignment_tolerance_deg
+    );
+    for l in &rec.lights {
+        let _ = writeln!(
+            out,
+            "  {:<6} Θ_opt {:.2}°  Φ_min {}  recommended θ = {}, Φ = {}  separation {}  (as set: on the drop down to {:.1}°)",
+            l.name,
+            l.scattering_angle_deg,
+            fmt_opt(l.elevation_min_deg, 2) + "°",
+            fmt_opt(l.azimuth_deg, 2) + "°",
+            fmt_opt(l.elevation_deg, 2) + "°",
+            fmt_opt(l.separation_px, 0) + " px",
+            l.current.min_contact_angle_deg
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nvisible glare points (GO, Φ = 0, free sphere) over the azimuth sweep:"
+    );
     for (i, theta) in result.scene.study.theta_sweep_deg.iter().enumerate() {
         for r in &result.lights {
             let _ = writeln!(

@@ -1,10 +1,13 @@
 //! Figures of the rig: what the camera sees (silhouette, contact line, glare points of every
 //! light by order), and the separation/visibility trade-off against elevation.
 
-use super::placement::{Recommendation, PAPER_EXPERIMENT_ELEVATION_DEG};
+use super::placement::{LightPlacement, Recommendation, PAPER_EXPERIMENT_ELEVATION_DEG};
 use super::{DropStatus, RigGlarePoints};
+use crate::error::Result;
 use crate::geometry::SphericalCap;
-use crate::plot::{wavelength_rgb, Figure, MarkerShape, Rgb, Series, SeriesStyle, VLine};
+use crate::plot::{
+    render_grid, wavelength_rgb, Figure, ImageFormat, MarkerShape, Rgb, Series, SeriesStyle, VLine,
+};
 use std::f64::consts::PI;
 
 /// One light's glare points for [`camera_view`].
@@ -275,4 +278,65 @@ pub fn elevation_figures(rec: &Recommendation) -> Vec<Figure> {
         });
     }
     vec![sep, vis]
+}
+
+/// What the camera sees for every light of a recommendation: (a) as the scene has the lights,
+/// (b) at the recommended positions (when every light has one).
+pub fn recommendation_views(rec: &Recommendation) -> Result<Vec<Figure>> {
+    let cap = rec.contact_angle_deg.map(SphericalCap::new).transpose()?;
+    let receding = rec.receding_contact_angle_deg;
+    let set: Vec<CameraView> = rec
+        .lights
+        .iter()
+        .map(|l| CameraView::new(&l.name, l.peak_nm, &l.current_glare_points))
+        .collect();
+    let positions = |pick: &dyn Fn(&LightPlacement) -> Option<(f64, f64)>| -> String {
+        rec.lights
+            .iter()
+            .filter_map(|l| pick(l).map(|(t, p)| format!("{} θ = {t:.1}°, Φ = {p:.1}°", l.name)))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    let mut figures = vec![camera_view(
+        &format!(
+            "a) as set: {}",
+            positions(&|l| Some((l.current.azimuth_deg, l.current.elevation_deg)))
+        ),
+        &set,
+        cap.as_ref(),
+        receding,
+    )];
+    let recommended: Option<Vec<CameraView>> = rec
+        .lights
+        .iter()
+        .map(|l| {
+            l.recommended_glare_points
+                .as_ref()
+                .map(|p| CameraView::new(&l.name, l.peak_nm, p))
+        })
+        .collect();
+    if let Some(views) = recommended {
+        figures.push(camera_view(
+            &format!(
+                "b) recommended: {}",
+                positions(&|l| Some((l.azimuth_deg?, l.elevation_deg?)))
+            ),
+            &views,
+            cap.as_ref(),
+            receding,
+        ));
+    }
+    Ok(figures)
+}
+
+/// The camera views of [`recommendation_views`], side by side, as PNG or SVG bytes.
+pub fn render_recommendation_views(rec: &Recommendation, format: ImageFormat) -> Result<Vec<u8>> {
+    let figures = recommendation_views(rec)?;
+    let n = figures.len() as u32;
+    render_grid(&figures, figures.len(), (1300 * n, 820), format)
+}
+
+/// The separation/visibility panels of [`elevation_figures`], side by side.
+pub fn render_elevation_figures(rec: &Recommendation, format: ImageFormat) -> Result<Vec<u8>> {
+    render_grid(&elevation_figures(rec), 2, (1800, 700), format)
 }

@@ -238,27 +238,32 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The paper's rig (section 2.2): a 2 mm water drop in air at 20 °C, red 632 nm and green
-    /// 521 nm lateral LEDs, blue 455 nm backlight; lights at the 95° azimuth of the experiments.
+    /// The paper's rig (section 2.2) and sessile drop (section 4.1): a 2 mm water drop in air at
+    /// 20 °C on SiOx (γ = 80°, receding to γ_r = 66°), red 632 nm on the right and green 521 nm
+    /// on the left, both at the experiment's θ = 95°, Φ = 45° (sections 3.3, 4.2), blue 455 nm
+    /// backlight. `glare recommend` / the report's placement section say where they should go.
     pub fn paper_rig() -> Scene {
         Scene {
-            name: "paper rig: 2 mm water drop in air, red/green lateral LEDs, blue backlight"
+            name: "paper rig: 2 mm water drop on a SiOx substrate (γ = 80°, γ_r = 66°), red/green \
+                   lateral LEDs at θ = 95°, Φ = 45°, blue backlight"
                 .into(),
             temperature_c: 20.0,
             droplet: Droplet {
                 diameter_mm: 2.0,
                 medium: "water-iapws".into(),
-                contact_angle_deg: None,
-                receding_contact_angle_deg: None,
+                // Paper section 4.1: equilibrium and minimum receding contact angle on SiOx.
+                contact_angle_deg: Some(80.0),
+                receding_contact_angle_deg: Some(66.0),
             },
             surrounding: "air".into(),
+            // Paper sections 3.3 and 4.2: θ = 95°, Φ = 45°, red right, green left.
             lights: vec![
                 Light {
                     name: "red".into(),
                     peak_nm: 632.0,
                     fwhm_nm: 17.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
+                    elevation_deg: 45.0,
                     side: Side::Right,
                 },
                 Light {
@@ -266,8 +271,8 @@ impl Scene {
                     peak_nm: 521.0,
                     fwhm_nm: 32.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
-                    side: Side::Right,
+                    elevation_deg: 45.0,
+                    side: Side::Left,
                 },
             ],
             backlight: Light {
@@ -383,9 +388,11 @@ mod tests {
     fn older_scene_files_without_side_or_camera_geometry_still_parse() {
         let mut value: toml::Value = toml::from_str(&Scene::paper_rig().to_toml()).unwrap();
         let table = value.as_table_mut().unwrap();
-        for light in table["lights"].as_array_mut().unwrap() {
-            light.as_table_mut().unwrap().remove("side");
-        }
+        // The red light stands on the default side (right); green keeps its "left".
+        table["lights"].as_array_mut().unwrap()[0]
+            .as_table_mut()
+            .unwrap()
+            .remove("side");
         table["backlight"].as_table_mut().unwrap().remove("side");
         let camera = table["camera"].as_table_mut().unwrap();
         for key in [
@@ -397,7 +404,7 @@ mod tests {
             camera.remove(key);
         }
         let text = toml::to_string(&value).unwrap();
-        assert!(!text.contains("side ="));
+        assert_eq!(text.matches("side =").count(), 1);
         let scene = Scene::from_toml(&text, "old.toml").unwrap();
         assert_eq!(scene, Scene::paper_rig());
         let camera = scene.camera.pinhole().unwrap();

@@ -8,6 +8,7 @@
 use super::{run_study, StudyFile, StudyResult};
 use crate::error::Result;
 use crate::go::{self, BandSpread, GlarePoint, GoOptions, Rainbow};
+use crate::rig::{self, PlacementOptions, Recommendation, RigGlarePoints};
 use crate::scene::{limits, Light, Media, Scene};
 use crate::units::size_parameter;
 use rayon::prelude::*;
@@ -63,7 +64,12 @@ pub struct LightResult {
     pub edge_ray_p1_deg: Option<f64>,
     pub optimal_azimuth_deg: Option<f64>,
     pub critical_scattering_angle_deg: Option<f64>,
+    /// The light's scattering angle Θ (cos Θ = cos θ cos Φ); = θ at Φ = 0.
+    pub scattering_angle_deg: f64,
+    /// GO glare points at Θ (the light's azimuth at Φ = 0).
     pub glare_points_at_azimuth: Vec<GlarePoint>,
+    /// The same points placed in 3D: image-plane (u, v), ray path, status on the scene's cap.
+    pub image_plane: RigGlarePoints,
     /// At each of the scene's `study.theta_sweep_deg`.
     pub sweep: Vec<AngleGlarePoints>,
     /// The dense "which orders appear where" map over `study.map_theta_deg` (plots only).
@@ -98,6 +104,8 @@ pub struct SceneResult {
     pub lights: Vec<LightResult>,
     pub rainbow_dispersion: Vec<RainbowDispersion>,
     pub alignment_tolerance_deg: f64,
+    /// Where to put the lights in (θ, Φ): `glare recommend` for this scene.
+    pub placement: Recommendation,
     pub elapsed_s: f64,
 }
 
@@ -128,7 +136,16 @@ pub fn run_scene(scene: &Scene) -> Result<SceneResult> {
         .map(|light| compute_light(scene, &media, light, &options))
         .collect::<Result<Vec<_>>>()?;
     let rainbow_dispersion = rainbow_dispersion(&media, scene.temperature_c)?;
+    let placement = rig::recommend_with(
+        scene,
+        &PlacementOptions {
+            alignment_tolerance_deg: ALIGNMENT_TOLERANCE_DEG,
+            go: options,
+            ..PlacementOptions::default()
+        },
+    )?;
     Ok(SceneResult {
+        placement,
         scene: scene.clone(),
         go_options: options,
         lights,
@@ -184,11 +201,13 @@ fn points_at(m: f64, thetas: &[f64], options: &GoOptions) -> Result<Vec<AngleGla
         .collect()
 }
 
-/// The image study of one light: panels at its azimuth and (when it differs) the optimal one.
+/// The image study of one light: panels at its scattering angle Θ (the image is taken along the
+/// trace of its scattering plane) and (when it differs) at the optimal one.
 pub fn wave_study(scene: &Scene, light: &Light, optimal_azimuth_deg: Option<f64>) -> StudyFile {
-    let mut panels = vec![light.azimuth_deg];
+    let theta_s = light.position().scattering_angle_deg();
+    let mut panels = vec![theta_s];
     if let Some(opt) = optimal_azimuth_deg {
-        if (opt - light.azimuth_deg).abs() > 0.05 {
+        if (opt - theta_s).abs() > 0.05 {
             panels.push(opt);
         }
     }
@@ -198,11 +217,10 @@ pub fn wave_study(scene: &Scene, light: &Light, optimal_azimuth_deg: Option<f64>
         "{} light {} nm: glare-point image through the lens (Mie, Debye orders)",
         light.name, light.peak_nm
     ));
-    for (panel, what) in spec
-        .panel
-        .iter_mut()
-        .zip(["a, light azimuth", "b, optimal azimuth"])
-    {
+    for (panel, what) in spec.panel.iter_mut().zip([
+        "a, the light's scattering angle",
+        "b, optimal scattering angle",
+    ]) {
         panel.label = Some(what.to_string());
     }
     spec.diameter_mm = scene.droplet.diameter_mm;
@@ -229,7 +247,10 @@ fn compute_light(
     let edge_ray_p1_deg = (m > 1.0).then(|| go::edge_ray_p1_deg(m)).transpose()?;
     let optimal_azimuth_deg = go::optimal_azimuth_deg(m).ok();
     let critical_scattering_angle_deg = go::critical_scattering_angle_deg(m)?;
-    let glare_points_at_azimuth = go::glare_points(m, light.azimuth_deg, options)?;
+    let cap = scene.droplet.cap()?;
+    let image_plane = rig::glare_points(m, &light.position(), cap.as_ref(), options)?;
+    let scattering_angle_deg = image_plane.scattering_angle_deg;
+    let glare_points_at_azimuth = go::glare_points(m, scattering_angle_deg, options)?;
     let sweep = points_at(m, &scene.study.theta_sweep_deg, options)?;
     let [start, stop, step] = scene.study.map_theta_deg;
     let map_thetas = limits::grid(
@@ -276,7 +297,9 @@ fn compute_light(
         edge_ray_p1_deg,
         optimal_azimuth_deg,
         critical_scattering_angle_deg,
+        scattering_angle_deg,
         glare_points_at_azimuth,
+        image_plane,
         sweep,
         map,
         placement,
