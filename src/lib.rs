@@ -16,6 +16,7 @@
 pub mod error;
 pub mod units;
 
+pub mod airy;
 pub mod debye;
 pub mod geometry;
 pub mod glare;
