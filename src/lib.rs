@@ -17,6 +17,7 @@ pub mod debye;
 pub mod geometry;
 pub mod glare;
 pub mod go;
+pub mod hierarchy;
 pub mod medium;
 pub mod mie;
 pub mod plot;

@@ -238,7 +238,10 @@ fn bad_input_gives_clear_errors() {
         let err = airy.amplitude(theta).unwrap_err().to_string();
         assert!(err.contains("theta_deg"), "{err}");
     }
-    assert!(ray_sum(0, WATER, 1e4, 100.0).is_err());
+    // p = 0 (reflection) is a ray order too; beyond go::PMAX_LIMIT it is refused.
+    assert!(ray_sum(0, WATER, 1e4, 100.0).is_ok());
+    let err = ray_sum(999, WATER, 1e4, 100.0).unwrap_err().to_string();
+    assert!(err.contains('p') && err.contains("999"), "{err}");
 }
 
 /// Extremes: huge x, x at its lower limit, m near 1 (bow near the forward axis), large m,

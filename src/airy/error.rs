@@ -36,6 +36,15 @@ impl AiryRainbow {
     /// Estimated error of the Airy |S_p|² at θ (degrees), relative to the primary peak, per
     /// polarization (model in the doc of this file).
     pub fn error_estimate(&self, theta_deg: f64) -> Result<AiryErrorEstimate> {
+        self.estimate_with(theta_deg, &|t| self.reference_distance(t))
+    }
+
+    /// max over z ± 0.5 of `distance`(θ) / peak, times SAFETY.
+    fn estimate_with(
+        &self,
+        theta_deg: f64,
+        distance: &dyn Fn(f64) -> Result<(f64, f64)>,
+    ) -> Result<AiryErrorEstimate> {
         let peak = self.amplitude(self.theta_at_z(ai_prime_zero(1)?))?;
         let (peak_par, peak_perp) = (peak.s2_corrected.norm_sqr(), peak.s1_corrected.norm_sqr());
         let z0 = self.z(theta_deg);
@@ -45,7 +54,7 @@ impl AiryRainbow {
             if !(theta > 0.0 && theta < 180.0) {
                 continue;
             }
-            let (par, perp) = self.reference_distance(theta)?;
+            let (par, perp) = distance(theta)?;
             worst = (worst.0.max(par / peak_par), worst.1.max(perp / peak_perp));
         }
         Ok(AiryErrorEstimate {
@@ -54,6 +63,34 @@ impl AiryRainbow {
             parallel: SAFETY * worst.0,
             perpendicular: SAFETY * worst.1,
         })
+    }
+
+    /// Estimated error of the GO ray sum of order p (rays.rs) at θ near this bow, relative to
+    /// the primary peak, per polarization: its distance from the corrected Airy form within
+    /// z_switch, beyond it 2(5/72)/ζ of its own intensity on the lit side (first term of DLMF
+    /// 9.7.9) and the Airy tail it misses on the dark side; envelope and SAFETY as for Airy.
+    pub fn go_error_estimate(&self, theta_deg: f64) -> Result<AiryErrorEstimate> {
+        self.estimate_with(theta_deg, &|t| self.go_distance(t))
+    }
+
+    fn go_distance(&self, theta_deg: f64) -> Result<(f64, f64)> {
+        let (go_perp, go_par) = super::rays::ray_sum(self.p, self.m, self.x, theta_deg)?;
+        let (go_par, go_perp) = (go_par.norm_sqr(), go_perp.norm_sqr());
+        let a = self.amplitude(theta_deg)?;
+        if a.z.abs() <= self.z_switch() {
+            return Ok((
+                (a.s2_corrected.norm_sqr() - go_par).abs(),
+                (a.s1_corrected.norm_sqr() - go_perp).abs(),
+            ));
+        }
+        if a.z > 0.0 {
+            return Ok((
+                (a.s2.norm_sqr() - go_par).abs(),
+                (a.s1.norm_sqr() - go_perp).abs(),
+            ));
+        }
+        let go_error = 2.0 * (5.0 / 72.0) / (2.0 / 3.0 * (-a.z).powf(1.5));
+        Ok((go_error * go_par, go_error * go_perp))
     }
 
     /// |I_airy − I_reference| (+ the reference's own error) for (∥, ⊥) at θ.

@@ -49,6 +49,6 @@ mod validation;
 
 pub use error::{AiryErrorEstimate, SAFETY};
 pub use function::{ai0, ai_prime_zero, ai_zero, airy_ai, MAX_ZERO_INDEX, X_BESSEL, X_SERIES};
-pub use rainbow::{AiryAmplitude, AiryMaximum, AiryRainbow, Polarization, X_MAX, X_MIN};
+pub use rainbow::{AiryAmplitude, AiryBow, AiryMaximum, AiryRainbow, Polarization, X_MAX, X_MIN};
 pub use rays::{ray_amplitudes, ray_sum, RayAmplitude};
 pub use validation::{compare_with_debye, DebyeComparison, PolarizationErrors, Z_WINDOWS};

@@ -25,7 +25,7 @@ pub struct RayAmplitude {
     pub s2: Complex64,
 }
 
-/// The rays of order p ≥ 1 at θ (degrees, 0 < θ < 180) for a sphere (x, real m > 1 or < 1),
+/// The rays of order p ≥ 0 at θ (degrees, 0 < θ < 180) for a sphere (x, real m > 1 or < 1),
 /// with their amplitudes. Empty where no ray of order p leaves towards θ (the dark side of a
 /// rainbow). Rays exactly on a caustic (θ'_b = 0) are left out: their amplitude is infinite.
 pub fn ray_amplitudes(p: u32, m: f64, x: f64, theta_deg: f64) -> Result<Vec<RayAmplitude>> {
@@ -38,12 +38,15 @@ pub fn ray_amplitudes(p: u32, m: f64, x: f64, theta_deg: f64) -> Result<Vec<RayA
         ));
     }
     crate::error::require_in_range("theta_deg", theta_deg, 1e-9, 180.0 - 1e-9)?;
-    if p == 0 {
+    if p > crate::go::PMAX_LIMIT {
         return Err(crate::GlareError::invalid(
             "p",
             p,
-            "p ≥ 1 (the ray form here is that of the transmitted orders)",
+            format!("0 ≤ p ≤ {}", crate::go::PMAX_LIMIT),
         ));
+    }
+    if p == 0 {
+        return Ok(vec![reflected_ray(m, x, theta_deg)?]);
     }
     let theta = deg_to_rad(theta_deg);
     let pf = f64::from(p);
@@ -71,6 +74,28 @@ pub fn ray_amplitudes(p: u32, m: f64, x: f64, theta_deg: f64) -> Result<Vec<RayA
         });
     }
     Ok(out)
+}
+
+/// The externally reflected ray (p = 0, q = +1, k = 0, τ = θ/2): −½R²² ≈ −½ r e^{i2δ_0} e^{iπ/2}
+/// from the same Debye asymptotics (ξ⁽²⁾/ξ⁽¹⁾ and the log-derivatives give the external Fresnel
+/// r), so the ray form above holds with g = r √b; r is complex under total reflection (bubbles,
+/// go::fresnel). |S|² = x² R/4.
+fn reflected_ray(m: f64, x: f64, theta_deg: f64) -> Result<RayAmplitude> {
+    let tau_deg = 0.5 * theta_deg;
+    let tau = deg_to_rad(tau_deg);
+    let b = tau.cos();
+    let fresnel = crate::go::fresnel(m, tau_deg)?;
+    // θ'_b = −2/sin τ (σ = −1), path −2x sin τ, phase −2x sin τ + π/4 − π/4 + π/2.
+    let theta = deg_to_rad(theta_deg);
+    let scale = -x * (b * tau.sin() / (2.0 * theta.sin())).sqrt();
+    let unit = Complex64::from_polar(scale, -2.0 * x * tau.sin() + PI / 2.0);
+    Ok(RayAmplitude {
+        q: 1,
+        k: 0,
+        w: b,
+        s1: unit * fresnel.r_perp,
+        s2: unit * fresnel.r_par,
+    })
 }
 
 /// The coherent sum of the rays of order p at θ: (S1, S2).
