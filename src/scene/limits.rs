@@ -77,15 +77,17 @@ pub fn elevation_deg(field: &str, v: f64) -> Result<f64> {
     require_in_range(field, v, -90.0, 90.0)
 }
 
-/// Contact angle γ of a sessile drop, degrees (180° is a free sphere touching the substrate).
+/// Contact angle of a sessile drop (γ or γ_r), degrees in the open interval (0, 180): at 0° the
+/// cap is a flat film, at 180° a sphere touching the substrate at one point (omit the contact
+/// angle for a free sphere).
 pub fn contact_angle_deg(field: &str, v: f64) -> Result<f64> {
-    if v.is_finite() && v > 0.0 && v <= 180.0 {
+    if v.is_finite() && v > 0.0 && v < 180.0 {
         Ok(v)
     } else {
         Err(GlareError::invalid(
             field,
             v,
-            "an angle in (0, 180] degrees",
+            "an angle in (0, 180) degrees (omit it for a free sphere)",
         ))
     }
 }
@@ -184,7 +186,11 @@ mod tests {
         assert!(half_aperture_deg("a", f64::NAN).is_err());
         assert!(diameter_mm("d", 0.0).is_err());
         assert!(wavelength_nm("l", 5.0).is_err());
-        assert!(contact_angle_deg("g", 0.0).is_err() && contact_angle_deg("g", 180.0).is_ok());
+        assert!(
+            contact_angle_deg("g", 0.0).is_err()
+                && contact_angle_deg("g", 180.0).is_err()
+                && contact_angle_deg("g", 179.9).is_ok()
+        );
         assert!(side("s", 0).is_err());
         assert!(go_pmax("p", 201).is_err());
         assert!(image_orders("o", &[51], true).is_err());
