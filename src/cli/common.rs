@@ -10,6 +10,33 @@ use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
 
+/// Where a lateral light stands besides its azimuth: elevation Φ and side (PHYSICS.md "Rig
+/// geometry"); the scattering angle is then `cos Θ = cos θ cos Φ`.
+#[derive(Args, Debug, Clone)]
+pub struct LightArgs {
+    /// Elevation Φ of the light above the horizontal plane, degrees (−90…90).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub elevation: f64,
+    /// Side of the camera axis the light stands on: right (+u) or left.
+    #[arg(long, default_value = "right")]
+    pub side: String,
+}
+
+impl LightArgs {
+    /// The light at azimuth `azimuth_deg` (`--theta`), validated with the CLI's field names.
+    pub fn position(&self, azimuth_deg: f64) -> Result<glare::geometry::LightPosition> {
+        glare::scene::limits::azimuth_deg("theta", azimuth_deg)?;
+        glare::scene::limits::elevation_deg("elevation", self.elevation)?;
+        let side = glare::geometry::Side::parse("side", &self.side)?;
+        Ok(glare::rig::light_position(
+            "light",
+            azimuth_deg,
+            self.elevation,
+            side,
+        )?)
+    }
+}
+
 /// Which particle and surrounding medium, or a relative index given directly.
 #[derive(Args, Debug, Clone)]
 pub struct MediumArgs {

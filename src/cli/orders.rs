@@ -2,10 +2,12 @@
 //! from geometrical optics, as a table, JSON, or the "which orders appear where" map; `--wave`
 //! adds the per-order glare images (computed in `glare::study::orders`).
 
-use crate::cli::common::{self, MediumArgs, Timer};
+use crate::cli::common::{self, LightArgs, MediumArgs, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
-use glare::go::{self, GoOptions};
+use glare::geometry::SphericalCap;
+use glare::go::GoOptions;
+use glare::rig::figures::{camera_view, CameraView};
 use glare::study::orders::{self as lib, OrdersOverRange, WaveQuery};
 use glare::{plot, report, GlareError};
 use serde_json::json;
@@ -52,6 +54,16 @@ pub struct OrdersArgs {
     /// Lens half-aperture angle b/l in degrees for --wave.
     #[arg(long, default_value_t = 3.6)]
     pub half_aperture_deg: f64,
+    /// Elevation and side of the light (with --theta, its azimuth).
+    #[command(flatten)]
+    pub light: LightArgs,
+    /// Contact angle γ of a sessile drop in degrees (omit for a free sphere).
+    #[arg(long)]
+    pub contact_angle: Option<f64>,
+    /// Write what the camera sees (silhouette, contact line, glare points by order) to this
+    /// .png or .svg file (with --theta).
+    #[arg(long)]
+    pub plot_uv: Option<PathBuf>,
 }
 
 /// The real relative index for GO and where it came from (`--index`, or λ and the media).
@@ -67,31 +79,6 @@ pub(crate) fn resolve_index(
         &medium.surrounding,
         medium.temperature,
     )?)
-}
-
-/// START:STOP[:STEP] (default step 0.25°), every angle in 0…180, at most 200,000 of them.
-fn parse_theta_range(text: &str) -> Result<(f64, f64, f64, Vec<f64>)> {
-    let field = "theta-range";
-    let bad = || {
-        GlareError::invalid(
-            field,
-            text,
-            "START:STOP[:STEP] in degrees, e.g. 80:160:0.25",
-        )
-    };
-    let nums: Vec<f64> = text
-        .split(':')
-        .map(|s| s.trim().parse::<f64>().map_err(|_| bad()))
-        .collect::<std::result::Result<_, _>>()?;
-    let (start, stop, step) = match nums[..] {
-        [a, b] => (a, b, 0.25),
-        [a, b, c] => (a, b, c),
-        _ => bail!(bad()),
-    };
-    glare::scene::limits::azimuth_deg("theta-range start", start)?;
-    glare::scene::limits::azimuth_deg("theta-range stop", stop)?;
-    let thetas = glare::scene::limits::grid(field, start, stop, step, 200_000)?;
-    Ok((start, stop, step, thetas))
 }
 
 pub fn run(args: OrdersArgs) -> Result<()> {
@@ -110,51 +97,60 @@ pub fn run(args: OrdersArgs) -> Result<()> {
                 bail!(GlareError::invalid(
                     "plot",
                     p.display(),
-                    "--plot needs --theta-range START:STOP[:STEP]"
+                    "--plot needs --theta-range START:STOP[:STEP] (use --plot-uv with --theta)"
                 ));
             }
-            let points = go::glare_points(m, theta, &options)?;
-            let wave = match (args.wave, args.wavelength) {
+            let light = args.light.position(theta)?;
+            let cap = match args.contact_angle {
+                Some(gamma) => Some(SphericalCap::new(glare::scene::limits::contact_angle_deg(
+                    "contact-angle",
+                    gamma,
+                )?)?),
+                None => None,
+            };
+            let query = match (args.wave, args.wavelength) {
                 (false, _) => None,
                 (true, None) => bail!(GlareError::invalid(
                     "wave",
                     "--index",
                     "--wave with --wavelength NM (the image needs the size parameter and m(λ))"
                 )),
-                (true, Some(wavelength_nm)) => Some(lib::wave_comparison(
-                    &WaveQuery {
-                        wavelength_nm,
-                        diameter_mm: args.diameter_mm,
-                        half_aperture_deg: args.half_aperture_deg,
-                        medium: args.medium.medium.clone(),
-                        surrounding: args.medium.surrounding.clone(),
-                        temperature_c: args.medium.temperature,
-                        pmax: args.pmax,
-                        threshold: args.threshold,
-                    },
-                    theta,
-                    &points,
-                )?),
+                (true, Some(wavelength_nm)) => Some(WaveQuery {
+                    wavelength_nm,
+                    diameter_mm: args.diameter_mm,
+                    half_aperture_deg: args.half_aperture_deg,
+                    medium: args.medium.medium.clone(),
+                    surrounding: args.medium.surrounding.clone(),
+                    temperature_c: args.medium.temperature,
+                    pmax: args.pmax,
+                    threshold: args.threshold,
+                }),
             };
+            let result =
+                lib::orders_at_light(m, &light, cap.as_ref(), &options, model, query.as_ref())?;
+            if let Some(path) = &args.plot_uv {
+                let title = format!(
+                    "camera view: θ = {theta}°, Φ = {}°, {} (Θ = {:.3}°)",
+                    light.elevation_deg, light.side, result.placed.scattering_angle_deg
+                );
+                let peak_nm = args.wavelength.unwrap_or(550.0);
+                let view = CameraView::new("light", peak_nm, &result.placed);
+                let fig = camera_view(&title, &[view], cap.as_ref(), None);
+                common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
+            }
             if args.json {
-                report::require_finite(&points, "glare_points")?;
-                report::require_finite(&wave, "wave")?;
-                let mut v = json!({
-                    "theta_deg": theta, "m_relative": m, "glare_points": points,
-                    "threshold": options.threshold, "model": model,
-                });
-                if let Some(w) = &wave {
-                    v["wave"] = serde_json::to_value(w)?;
-                }
+                report::require_finite(&result, "glare_points")?;
+                let mut v = serde_json::to_value(&result)?;
+                v["plot_uv"] = json!(args.plot_uv.as_ref().map(|p| p.display().to_string()));
                 v["elapsed_s"] = json!(timer.elapsed_s());
                 common::print_json(&v)?;
             } else {
-                print!(
-                    "{}",
-                    report::orders::orders_table(theta, m, &points, &model)
-                );
-                if let Some(w) = &wave {
+                print!("{}", report::orders::orders_table(&result));
+                if let Some(w) = &result.wave {
                     print!("{}", report::orders::wave_table(w));
+                }
+                if let Some(path) = &args.plot_uv {
+                    println!("camera view written to {}", path.display());
                 }
             }
         }
@@ -166,7 +162,17 @@ pub fn run(args: OrdersArgs) -> Result<()> {
                     "--wave with a single --theta DEG (one image per order), not --theta-range"
                 ));
             }
-            let (start, stop, step, thetas) = parse_theta_range(range)?;
+            if args.light.elevation != 0.0 || args.contact_angle.is_some() || args.plot_uv.is_some()
+            {
+                bail!(GlareError::invalid(
+                    "theta-range",
+                    range,
+                    "a range of scattering angles Θ for the 2D map, without --elevation, \
+                     --contact-angle or --plot-uv (give one light with --theta)"
+                ));
+            }
+            let (start, stop, step, thetas) =
+                glare::scene::limits::angle_range("theta-range", range, 0.25, 200_000)?;
             let result = OrdersOverRange::compute(m, &thetas, &options)?;
             if let Some(path) = &args.plot {
                 let fig = report::figures::orders_map(

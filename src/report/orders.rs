@@ -1,23 +1,53 @@
 //! Tables of `glare orders`: GO glare points at one angle or over a range, and the wave answer.
 
-use crate::go::GlarePoint;
-use crate::study::orders::{OrdersOverRange, WaveComparison};
+use crate::study::orders::{OrdersAtLight, OrdersOverRange, WaveComparison};
 use std::fmt::Write as _;
 
-/// The GO table at one angle.
-pub fn orders_table(theta: f64, m: f64, points: &[GlarePoint], model: &str) -> String {
+/// The GO table of one light: every glare point with its image-plane position (u, v) and its
+/// status on the drop.
+pub fn orders_table(result: &OrdersAtLight) -> String {
+    let placed = &result.placed;
     let mut out = String::new();
-    let _ = writeln!(out, "θ = {theta}°, m = {m}");
     let _ = writeln!(
         out,
-        "{:>3} {:>3} {:>4} {:>9} {:>9} {:>9} {:>12} {:>12} {:>10} {:>7}",
-        "p", "q", "k", "w", "τ [°]", "τ' [°]", "I∥", "I⊥", "relative", "visible"
+        "light θ = {}°, Φ = {}°, {} → scattering angle Θ = {:.6}°, m = {}",
+        result.theta_deg,
+        result.elevation_deg,
+        result.side,
+        placed.scattering_angle_deg,
+        placed.m_relative
+    );
+    match placed.contact_angle_deg {
+        Some(gamma) => {
+            let _ = writeln!(out, "sessile cap, contact angle γ = {gamma}°");
+        }
+        None => {
+            let _ = writeln!(out, "free sphere");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "{:>3} {:>3} {:>4} {:>9} {:>9} {:>9} {:>12} {:>12} {:>10} {:>8} {:>8} {:>9} {:>7}",
+        "p",
+        "q",
+        "k",
+        "w",
+        "τ [°]",
+        "τ' [°]",
+        "I∥",
+        "I⊥",
+        "relative",
+        "u",
+        "v",
+        "status",
+        "visible"
     );
     let fmt_opt = |v: Option<f64>, width: usize| match v {
         Some(x) => format!("{x:>width$.4e}"),
         None => format!("{:>width$}", "—"),
     };
-    for g in points {
+    for point in &placed.glare_points {
+        let g = &point.go;
         let tp = g
             .tau_prime_deg
             .map(|t| format!("{t:>9.4}"))
@@ -29,7 +59,7 @@ pub fn orders_table(theta: f64, m: f64, points: &[GlarePoint], model: &str) -> S
         };
         let _ = writeln!(
             out,
-            "{:>3} {:>3} {:>4} {:>9.5} {:>9.4} {} {} {} {} {:>7}",
+            "{:>3} {:>3} {:>4} {:>9.5} {:>9.4} {} {} {} {} {:>8.4} {:>8.4} {:>9} {:>7}",
             g.p,
             g.q,
             g.k,
@@ -39,10 +69,13 @@ pub fn orders_table(theta: f64, m: f64, points: &[GlarePoint], model: &str) -> S
             fmt_opt(g.intensity_par, 12),
             fmt_opt(g.intensity_perp, 12),
             rel,
+            point.uv[0],
+            point.uv[1],
+            point.status.as_str(),
             if g.visible { "yes" } else { "no" }
         );
     }
-    let _ = writeln!(out, "model: {model}");
+    let _ = writeln!(out, "model: {}", result.model);
     out
 }
 

@@ -144,6 +144,36 @@ pub fn visibility_threshold(field: &str, v: f64) -> Result<f64> {
     }
 }
 
+/// A range of scattering angles `START:STOP[:STEP]` in degrees (each in 0…180; `default_step`
+/// when STEP is left out), as (start, stop, step, grid) with at most `max_points` angles.
+pub fn angle_range(
+    field: &str,
+    text: &str,
+    default_step: f64,
+    max_points: usize,
+) -> Result<(f64, f64, f64, Vec<f64>)> {
+    let bad = || {
+        GlareError::invalid(
+            field,
+            text,
+            "START:STOP[:STEP] in degrees, e.g. 80:160:0.25",
+        )
+    };
+    let nums: Vec<f64> = text
+        .split(':')
+        .map(|s| s.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<std::result::Result<_, _>>()?;
+    let (start, stop, step) = match nums[..] {
+        [a, b] => (a, b, default_step),
+        [a, b, c] => (a, b, c),
+        _ => return Err(bad()),
+    };
+    azimuth_deg(&format!("{field} start"), start)?;
+    azimuth_deg(&format!("{field} stop"), stop)?;
+    let values = grid(field, start, stop, step, max_points)?;
+    Ok((start, stop, step, values))
+}
+
 /// start, start + step, … up to stop (stop included when within 1e-9 of a grid point), at most
 /// `max_points` values.
 pub fn grid(field: &str, start: f64, stop: f64, step: f64, max_points: usize) -> Result<Vec<f64>> {

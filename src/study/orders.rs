@@ -379,3 +379,57 @@ fn difference(
         (false, false) => None,
     }
 }
+
+/// `glare orders --theta θ [--elevation Φ] [--side s] [--contact-angle γ]`: the GO glare points
+/// of one light of the 3D rig, each with its image-plane position `uv` (paper section 4.1,
+/// PHYSICS.md "Rig geometry"), and optionally the wave answer at the light's scattering angle Θ
+/// (`cos Θ = cos θ cos Φ`). At Φ = 0 on the right and without a cap, every GO number is that of
+/// the 2D cross-section at θ.
+#[derive(Debug, Clone, Serialize)]
+pub struct OrdersAtLight {
+    /// Azimuth θ of the light, degrees (the scattering angle when Φ = 0).
+    pub theta_deg: f64,
+    pub elevation_deg: f64,
+    pub side: crate::geometry::Side,
+    /// Θ, `scattering_angle_deg`; the light, trace ê, m, γ and the placed glare points.
+    #[serde(flatten)]
+    pub placed: crate::rig::RigGlarePoints,
+    pub threshold: f64,
+    pub model: String,
+    /// Per-order glare images at Θ, when asked for.
+    pub wave: Option<WaveComparison>,
+}
+
+/// The GO glare points of a light at `light` (and the wave answer when `wave` is given), on a
+/// free sphere (`cap` = None) or a sessile cap.
+pub fn orders_at_light(
+    m: f64,
+    light: &crate::geometry::LightPosition,
+    cap: Option<&crate::geometry::SphericalCap>,
+    options: &GoOptions,
+    model: String,
+    wave: Option<&WaveQuery>,
+) -> Result<OrdersAtLight> {
+    let placed = crate::rig::glare_points(m, light, cap, options)?;
+    let wave = match wave {
+        None => None,
+        Some(query) => {
+            let go_points: Vec<GlarePoint> =
+                placed.glare_points.iter().map(|g| g.go.clone()).collect();
+            Some(wave_comparison(
+                query,
+                placed.scattering_angle_deg,
+                &go_points,
+            )?)
+        }
+    };
+    Ok(OrdersAtLight {
+        theta_deg: light.azimuth_deg,
+        elevation_deg: light.elevation_deg,
+        side: light.side,
+        placed,
+        threshold: options.threshold,
+        model,
+        wave,
+    })
+}
