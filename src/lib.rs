@@ -13,6 +13,7 @@ pub mod error;
 pub mod units;
 
 pub mod debye;
+pub mod ellipsoid;
 pub mod geometry;
 pub mod glare;
 pub mod go;
