@@ -55,6 +55,11 @@ enum Command {
     /// A figure described as data: glare-point images per panel, plot + JSON summary.
     #[command(after_help = "Example:\n  glare study studies/fig10.toml --out plots")]
     Study(cli::study::StudyArgs),
+    /// Ellipsoidal drop (paper Appendix A): glare points forward, (A, φ) inverse, Figs. 15/17 sweep.
+    #[command(
+        after_help = "Examples:\n  glare ellipsoid forward --aspect 1.25 --rotation-deg 30 --json\n  glare ellipsoid inverse --delta-red 61.9 --delta-green -36.7 --pixel-error 0.5\n  glare ellipsoid sweep --aspect 1.0:1.4:0.05 --rotation 0:180:1 --plot fig17.png --lights red"
+    )]
+    Ellipsoid(cli::ellipsoid::EllipsoidArgs),
     /// Error against number of terms / run time.
     #[command(after_help = "Example:\n  glare convergence mie --x 1000 --m 1.33 --plot conv.png")]
     Convergence(cli::convergence::ConvergenceArgs),
@@ -82,6 +87,7 @@ fn main() {
         Command::Image(args) => cli::image::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Study(args) => cli::study::run(args),
+        Command::Ellipsoid(args) => cli::ellipsoid::run(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

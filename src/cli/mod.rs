@@ -6,6 +6,7 @@ pub mod common;
 pub mod convergence;
 pub mod convergence_image;
 pub mod debye;
+pub mod ellipsoid;
 pub mod image;
 pub mod index;
 pub mod mie;

@@ -202,19 +202,19 @@ impl Ellipsoid {
         let o = self.unit_coordinates(origin);
         let d = self.unit_direction(dir);
         let a = d.norm_squared();
-        let b = o.dot(&d);
-        let c = o.norm_squared() - 1.0;
-        let disc = b * b - a * c;
-        if disc < 0.0 || a == 0.0 {
+        if a == 0.0 {
             return None;
         }
-        // Numerically stable roots (Press et al., Numerical Recipes §5.6).
-        let q = -(b + b.signum() * disc.sqrt());
-        if q == 0.0 {
-            return Some((0.0, 0.0));
+        // Solve from the ray's point closest to the centre, so that a distant origin loses no
+        // digits to the cancellation in b² − ac.
+        let t0 = -o.dot(&d) / a;
+        let closest = o + d * t0;
+        let half2 = (1.0 - closest.norm_squared()) / a;
+        if half2 < 0.0 {
+            return None;
         }
-        let (r1, r2) = (q / a, c / q);
-        Some((r1.min(r2), r1.max(r2)))
+        let half = half2.sqrt();
+        Some((t0 - half, t0 + half))
     }
 
     /// The second surface point on the chord from the surface point `start` along `dir`

@@ -111,6 +111,8 @@ pub struct InverseResult {
     pub aspect_range: [f64; 2],
     /// A plain sentence: the answer, the ambiguity, or that nothing fits.
     pub statement: String,
+    /// What produced the numbers (inverse and forward model).
+    pub model: String,
 }
 
 /// The inverse for one rig, with its forward table computed once (reuse it for many frames).
@@ -310,6 +312,14 @@ impl InverseSolver {
             fit_tolerance_px: tolerance,
             aspect_range: [1.0, self.options.aspect_max],
             statement,
+            model: format!(
+                "least squares over (A, φ): Levenberg–Marquardt in (A − 1)(cos 2φ, sin 2φ) from \
+                 every basin of a {} × {} table of the forward model, central-difference \
+                 Jacobians; uncertainty σ²(JᵀJ)⁻¹ in (A, φ); forward: {}",
+                TABLE_ASPECTS + 1,
+                TABLE_ROTATIONS,
+                self.rig.model()
+            ),
         })
     }
 

@@ -165,7 +165,7 @@ fn finish(
     let d0 = (pinhole - point).normalize();
     let reflected = d1 - normal * (2.0 * d1.dot(&normal));
     let error = reflected.cross(&d0).norm().atan2(reflected.dot(&d0));
-    if !(error <= REFLECTION_TOLERANCE_RAD) {
+    if error.is_nan() || error > REFLECTION_TOLERANCE_RAD {
         return Err(ReflectionFailure::NoConvergence {
             iterations,
             error_rad: error,

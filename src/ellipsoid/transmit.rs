@@ -82,7 +82,9 @@ pub fn solve_transmission(
     let mut s = start_px;
     let mut r = residual(s)?;
     let mut iterations = 0;
-    while r[0].hypot(r[1]) > DIRECTION_TOLERANCE && iterations < MAX_ITERATIONS {
+    // Iterate past the tolerance while the residual still falls (the Jacobian is approximate,
+    // so convergence is fast-linear), down to the rounding floor of the trace.
+    'newton: while r[0].hypot(r[1]) > 1e-17 && iterations < MAX_ITERATIONS {
         iterations += 1;
         let h = FD_STEP_PX;
         let col = |i: usize| -> Option<[f64; 2]> {
@@ -92,10 +94,12 @@ pub fn solve_transmission(
             let (ra, rb) = (residual(a)?, residual(b)?);
             Some([(ra[0] - rb[0]) / (2.0 * h), (ra[1] - rb[1]) / (2.0 * h)])
         };
-        let (c0, c1) = (col(0)?, col(1)?);
+        let (Some(c0), Some(c1)) = (col(0), col(1)) else {
+            break;
+        };
         let det = c0[0] * c1[1] - c1[0] * c0[1];
         if !(det.is_finite() && det != 0.0) {
-            return None;
+            break;
         }
         let step = [
             (c1[1] * r[0] - c1[0] * r[1]) / det,
@@ -114,7 +118,7 @@ pub fn solve_transmission(
             }
             factor *= 0.5;
             if factor < 1e-12 {
-                return None;
+                break 'newton;
             }
         }
     }
