@@ -1,0 +1,70 @@
+//! `glare ellipsoid forward`: glare points, contour and Δ of one drop shape.
+
+use super::{emit, rig_of, RigArgs};
+use crate::cli::common::Timer;
+use anyhow::Result;
+use clap::Args;
+use glare::ellipsoid::{self as el, EllipsoidShape};
+
+#[derive(Args, Debug)]
+pub struct ForwardArgs {
+    /// Aspect ratio A = |f1|/|f2| (> 0).
+    #[arg(long)]
+    pub aspect: f64,
+    /// Rotation φ of f1 about the vertical, degrees (0: major axis at the camera).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub rotation_deg: f64,
+    /// Points of the contour polyline.
+    #[arg(long, default_value_t = 360)]
+    pub contour_points: usize,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+pub fn forward(args: ForwardArgs, timer: Timer) -> Result<()> {
+    let rig = rig_of(&args.rig)?;
+    let shape = EllipsoidShape {
+        aspect: args.aspect,
+        rotation_deg: args.rotation_deg,
+        vertical_half_axis_mm: args.rig.vertical_half_axis_mm,
+    };
+    let options = el::ForwardOptions {
+        contour_points: args.contour_points.clamp(8, 100_000),
+        ..Default::default()
+    };
+    let f = rig.forward(shape, &options)?;
+    if args.rig.json {
+        return emit(&f, &timer);
+    }
+    let e = &f.ellipsoid;
+    println!(
+        "ellipsoid A = {}, φ = {}°, f3 = {:.4} mm; contour axis u = {:.4} px, {:.2} × {:.2} px",
+        e.aspect,
+        e.rotation_deg,
+        e.vertical_half_axis_mm,
+        f.contour.axis_u_px,
+        f.contour.width_px,
+        f.contour.height_px
+    );
+    println!("light    p   sensor u, v (px)      Δ (px)   height (px)  incidence  dσ/dΩ (mm²/sr)");
+    for g in &f.glare_points {
+        println!(
+            "{:<8} {}  {:>9.3} {:>9.3}  {:>9.3}  {:>9.3}   {:>7.3}°   {:.4}",
+            g.light,
+            g.order,
+            g.sensor_px[0],
+            g.sensor_px[1],
+            g.delta_px,
+            g.height_px,
+            g.incidence_deg,
+            g.cross_section_mm2_per_sr
+        );
+    }
+    for r in &f.rejected {
+        println!(
+            "{:<8} {}  no glare point ({:?}): {}",
+            r.light, r.order, r.reason, r.detail
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,83 @@
+//! `glare ellipsoid inverse`: (A, φ) from measured Δ of the red and green p = 0 glare points.
+
+use super::{emit, rig_of, RigArgs};
+use crate::cli::common::Timer;
+use anyhow::bail;
+use anyhow::Result;
+use clap::Args;
+use glare::ellipsoid::{self as el, Measurement};
+use glare::GlareError;
+
+#[derive(Args, Debug)]
+pub struct InverseArgs {
+    /// Δ of the red p = 0 glare point from the contour's symmetry axis, pixels.
+    #[arg(long, allow_negative_numbers = true)]
+    pub delta_red: Option<f64>,
+    /// Δ of the green p = 0 glare point, pixels.
+    #[arg(long, allow_negative_numbers = true)]
+    pub delta_green: Option<f64>,
+    /// Optional heights (v from the contour's horizontal centre line), pixels.
+    #[arg(long, allow_negative_numbers = true)]
+    pub height_red: Option<f64>,
+    #[arg(long, allow_negative_numbers = true)]
+    pub height_green: Option<f64>,
+    /// 1σ error of each measured position, pixels.
+    #[arg(long, default_value_t = 0.5)]
+    pub pixel_error: f64,
+    /// Largest aspect ratio searched.
+    #[arg(long, default_value_t = 2.0)]
+    pub aspect_max: f64,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+pub fn inverse(args: InverseArgs, timer: Timer) -> Result<()> {
+    let rig = rig_of(&args.rig)?;
+    let mut measurements = Vec::new();
+    for (light, delta, height, flag) in [
+        ("red", args.delta_red, args.height_red, "--height-red"),
+        (
+            "green",
+            args.delta_green,
+            args.height_green,
+            "--height-green",
+        ),
+    ] {
+        match (delta, height) {
+            (Some(d), h) => measurements.push(Measurement {
+                light: light.into(),
+                delta_px: d,
+                height_px: h,
+            }),
+            (None, Some(_)) => bail!(GlareError::invalid(
+                flag,
+                "given",
+                format!("--delta-{light} with it")
+            )),
+            (None, None) => {}
+        }
+    }
+    let options = el::InverseOptions {
+        pixel_error_px: args.pixel_error,
+        aspect_max: args.aspect_max,
+        vertical_half_axis_mm: args.rig.vertical_half_axis_mm,
+        fit_tolerance_px: None,
+    };
+    let result = el::inverse(&rig, &measurements, options)?;
+    if args.rig.json {
+        return emit(&result, &timer);
+    }
+    println!("{}", result.statement);
+    for s in &result.solutions {
+        println!(
+            "  A = {:.6} ± {:.2e}  φ = {:8.4}° ± {:.2e}°  residual {:.2e} px  fits: {}",
+            s.aspect,
+            s.uncertainty.aspect,
+            s.rotation_deg,
+            s.uncertainty.rotation_deg,
+            s.residual_px,
+            s.fits
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,65 @@
+//! `glare ellipsoid forward|inverse|sweep`: glare points of an ellipsoidal drop (paper Appendix A)
+//! and its shape (A, φ) from measured glare-point offsets. Parses, calls `glare::ellipsoid`, presents.
+
+mod forward;
+mod inverse;
+mod sweep;
+
+use super::common::{print_json, Timer};
+use super::run::load_scene;
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use glare::ellipsoid::{self as el, EllipsoidRig};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct EllipsoidArgs {
+    #[command(subcommand)]
+    pub command: EllipsoidCommand,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum EllipsoidCommand {
+    /// Glare points, contour and Δ of one drop shape.
+    Forward(forward::ForwardArgs),
+    /// (A, φ) from measured Δ of the red and green p = 0 glare points.
+    Inverse(inverse::InverseArgs),
+    /// Δ against φ, one curve per A, for each light (paper Figs. 15 and 17).
+    Sweep(sweep::SweepArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct RigArgs {
+    /// Scene file (TOML); default: the paper's section 4.2 rig (red right, green left, θ = 95°, Φ = 45°).
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Vertical half-axis f3 in mm (default: the drop radius).
+    #[arg(long)]
+    pub vertical_half_axis_mm: Option<f64>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: EllipsoidArgs) -> Result<()> {
+    let timer = Timer::start();
+    match args.command {
+        EllipsoidCommand::Forward(a) => forward::forward(a, timer),
+        EllipsoidCommand::Inverse(a) => inverse::inverse(a, timer),
+        EllipsoidCommand::Sweep(a) => sweep::sweep(a, timer),
+    }
+}
+
+pub(super) fn rig_of(args: &RigArgs) -> Result<EllipsoidRig> {
+    let scene = match &args.scene {
+        Some(_) => load_scene(args.scene.as_ref())?,
+        None => el::paper_encoding_scene(),
+    };
+    Ok(EllipsoidRig::from_scene(&scene)?)
+}
+
+pub(super) fn emit(value: impl serde::Serialize, timer: &Timer) -> Result<()> {
+    let mut v = serde_json::to_value(value)?;
+    v["elapsed_s"] = serde_json::json!(timer.elapsed_s());
+    print_json(&v)
+}

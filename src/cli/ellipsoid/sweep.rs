@@ -1,0 +1,89 @@
+//! `glare ellipsoid sweep`: Δ against φ, one curve per A, per light (paper Figs. 15 and 17).
+
+use super::{emit, rig_of, RigArgs};
+use crate::cli::common::Timer;
+use crate::cli::common::{range_inclusive, write_atomic};
+use anyhow::bail;
+use anyhow::Result;
+use clap::Args;
+use glare::ellipsoid as el;
+use glare::plot::{self, format_from_path};
+use glare::GlareError;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Aspect ratios: start:stop:step or a single value.
+    #[arg(long, default_value = "1.0:1.4:0.05")]
+    pub aspect: String,
+    /// Rotations φ in degrees: start:stop:step or a single value.
+    #[arg(long, default_value = "0:180:1")]
+    pub rotation: String,
+    /// Write the plot (PNG or SVG): one panel per light.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Write the sweep's JSON to this file.
+    #[arg(long)]
+    pub data: Option<PathBuf>,
+    /// Divide each light's Δ by its max |Δ| (paper Fig. 15).
+    #[arg(long)]
+    pub normalised: bool,
+    /// Only these lights in the plot, comma-separated (e.g. `red` for paper Fig. 17).
+    #[arg(long, value_delimiter = ',')]
+    pub lights: Vec<String>,
+    #[command(flatten)]
+    pub rig: RigArgs,
+}
+
+pub(super) fn grid(field: &str, text: &str) -> Result<Vec<f64>> {
+    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
+    let num = |s: &str| -> Result<f64> {
+        s.parse::<f64>()
+            .map_err(|_| GlareError::invalid(field, text, "start:stop:step or one number").into())
+    };
+    match parts.as_slice() {
+        [one] => Ok(vec![num(one)?]),
+        [a, b, c] => range_inclusive(field, num(a)?, num(b)?, num(c)?),
+        _ => bail!(GlareError::invalid(
+            field,
+            text,
+            "start:stop:step or one number"
+        )),
+    }
+}
+
+pub fn sweep(args: SweepArgs, timer: Timer) -> Result<()> {
+    let rig = rig_of(&args.rig)?;
+    let aspects = grid("--aspect", &args.aspect)?;
+    let rotations = grid("--rotation", &args.rotation)?;
+    let result = el::sweep(&rig, &aspects, &rotations, args.rig.vertical_half_axis_mm)?;
+    if let Some(path) = &args.plot {
+        let format = format_from_path(path)?;
+        let figures = el::sweep_figures(&result, args.normalised, &args.lights)?;
+        let size = (1400, 520 * figures.len() as u32);
+        write_atomic(path, &plot::render_grid(&figures, 1, size, format)?)?;
+    }
+    if let Some(path) = &args.data {
+        let mut bytes = serde_json::to_vec_pretty(&result)?;
+        bytes.push(b'\n');
+        write_atomic(path, &bytes)?;
+    }
+    if args.rig.json {
+        return emit(&result, &timer);
+    }
+    for light in &result.lights {
+        println!(
+            "{:<8} p = {}: max |Δ| = {:.3} px over {} A × {} φ ({} without a glare point)",
+            light.name,
+            light.order,
+            light.max_abs_delta_px,
+            aspects.len(),
+            rotations.len(),
+            light.missing
+        );
+    }
+    for path in args.plot.iter().chain(&args.data) {
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
