@@ -12,6 +12,7 @@
 pub mod error;
 pub mod units;
 
+pub mod airy;
 pub mod debye;
 pub mod ellipsoid;
 pub mod geometry;
