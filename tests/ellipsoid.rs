@@ -112,6 +112,48 @@ fn aspect_one_is_the_sphere_of_the_rig_geometry() {
         assert!((p - n).norm() < 1e-7, "{}", (p - n).norm());
         let normal = Vec3::from(f.point(&light.name).unwrap().normal);
         assert!((normal - n).norm() < 1e-7);
+        // … and sits where the rig module (GO on the image plane, u, v in drop radii) puts it.
+        let go =
+            glare::rig::glare_points(1.33, &light.position, None, &Default::default()).unwrap();
+        let uv = go.reflection().unwrap().uv;
+        let r0 = f.contour.width_px / 2.0;
+        let g = f.point(&light.name).unwrap();
+        for k in 0..2 {
+            assert!((g.sensor_px[k] / r0 - uv[k]).abs() < 1e-7, "{uv:?} {g:?}");
+        }
+    }
+    // The paper's sessile rig (γ = 80°): truncation leaves A = 1 glare points where they were,
+    // and the rig module also finds them on the cap.
+    let sessile = EllipsoidRig::from_scene(&glare::scene::Scene::paper_rig()).unwrap();
+    assert_eq!(sessile.contact_angle_deg, Some(80.0));
+    let (fs, ff) = (
+        sessile
+            .forward(shape(1.0, 0.0), &ForwardOptions::default())
+            .unwrap(),
+        rig.forward(shape(1.0, 0.0), &ForwardOptions::default())
+            .unwrap(),
+    );
+    for light in &sessile.lights {
+        let (a, b) = (
+            fs.point(&light.name).unwrap(),
+            ff.point(&light.name).unwrap(),
+        );
+        let cap = glare::geometry::SphericalCap::new(80.0).unwrap();
+        let go = glare::rig::glare_points(1.33, &light.position, Some(&cap), &Default::default())
+            .unwrap();
+        assert_eq!(
+            go.reflection().unwrap().status,
+            glare::rig::DropStatus::OnDrop
+        );
+        // The substrate shifts the centre up; the point moves with it, nothing else.
+        let dz = fs.ellipsoid.center_mm[2] - ff.ellipsoid.center_mm[2];
+        assert!((a.surface_point[2] - b.surface_point[2] - dz).abs() < 1e-9);
+        assert!(
+            (a.delta_px - b.delta_px).abs() < 1e-6,
+            "{} vs {}",
+            a.delta_px,
+            b.delta_px
+        );
     }
 }
 

@@ -67,9 +67,12 @@ use crate::scene::Scene;
 
 /// The rig of the paper's section 4.2 (its renderings, Figs. 13–17): the paper's 2 mm water drop
 /// and camera, red light on the right and green on the left, both at azimuth θ = 95° and
-/// elevation Φ = 45°, the blue backlight behind; a free (untruncated) ellipsoid as in Appendix A.
+/// elevation Φ = 45°, the blue backlight behind; a free (untruncated) ellipsoid as in Appendix A
+/// (the paper's rig scene is sessile, γ = 80°: set `droplet.contact_angle_deg` for that).
 pub fn paper_encoding_scene() -> Scene {
     let mut scene = Scene::paper_rig();
+    scene.droplet.contact_angle_deg = None;
+    scene.droplet.receding_contact_angle_deg = None;
     scene.name = "paper section 4.2: 2 mm water drop, red right and green left at θ = 95°, \
                   Φ = 45°, blue backlight"
         .into();

@@ -207,7 +207,7 @@ fn arr3(v: &Vec3) -> [f64; 3] {
 }
 
 impl EllipsoidRig {
-    /// The rig of a scene: drop radius, camera (paper Eq. 17 from `Camera::pinhole`), lateral
+    /// The rig of a scene: drop radius, contact angle (sessile scenes), camera (paper Eq. 17 from `Camera::pinhole`), lateral
     /// lights, and the backlight with the drop's relative index at its peak wavelength.
     pub fn from_scene(scene: &Scene) -> Result<EllipsoidRig> {
         scene.validate()?;
@@ -220,7 +220,8 @@ impl EllipsoidRig {
         )?;
         Ok(EllipsoidRig {
             radius_mm: 0.5 * scene.droplet.diameter_mm,
-            contact_angle_deg: None,
+            // A sessile scene (droplet.contact_angle_deg) truncates the ellipsoid.
+            contact_angle_deg: scene.droplet.contact_angle_deg,
             camera: scene.camera.pinhole()?,
             lights: scene
                 .lights
