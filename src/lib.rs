@@ -22,6 +22,7 @@ pub mod ellipsoid;
 pub mod geometry;
 pub mod glare;
 pub mod go;
+pub mod hierarchy;
 pub mod medium;
 pub mod mie;
 pub mod plot;
