@@ -18,6 +18,7 @@ pub mod units;
 
 pub mod airy;
 pub mod debye;
+pub mod ellipsoid;
 pub mod geometry;
 pub mod glare;
 pub mod go;
