@@ -29,6 +29,8 @@ enum Command {
         after_help = "Examples:\n  glare recommend\n  glare recommend scene.toml --json\n  glare recommend --plot elevation.png --plot-uv camera.png"
     )]
     Recommend(cli::recommend::RecommendArgs),
+    /// What a scene or sweep will compute: steps, why, estimated seconds, accuracy, what is skipped.
+    Plan(cli::plan::PlanArgs),
     /// Refractive index of a medium, and relative to its surrounding.
     #[command(
         after_help = "Examples:\n  glare index --wavelength 632 --temperature 20 --json\n  glare index --list"
@@ -84,6 +86,7 @@ fn main() {
     let result = match cli.command {
         Command::Run(args) => cli::run::run(args),
         Command::Recommend(args) => cli::recommend::run(args),
+        Command::Plan(args) => cli::plan::run(args),
         Command::Index(args) => cli::index::run(args),
         Command::Orders(args) => cli::orders::run(args),
         Command::Rainbow(args) => cli::rainbow::run(args),

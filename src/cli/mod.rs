@@ -11,6 +11,7 @@ pub mod image;
 pub mod index;
 pub mod mie;
 pub mod orders;
+pub mod plan;
 pub mod rainbow;
 pub mod recommend;
 pub mod run;

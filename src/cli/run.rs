@@ -1,6 +1,6 @@
-//! `glare run`: the main job. Runs a scene (default: the paper's rig) and writes a report
-//! (Markdown + JSON) with the glare points each light produces, the rainbow table, the
-//! dispersion across each LED band, a placement recommendation, the images and the plots.
+//! `glare run`: the main job. Plans a scene (default: the paper's rig), computes the plan and
+//! writes a report (Markdown + JSON) with the glare points each light produces, the rainbow
+//! table, the dispersion across each LED band, a placement recommendation, the images and plots.
 
 use crate::cli::common;
 use anyhow::{Context, Result};
@@ -21,6 +21,9 @@ pub struct RunArgs {
     /// Print report.json on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
+    /// Refuse (exit 2) a plan estimated above this many seconds, naming cheaper choices.
+    #[arg(long)]
+    pub max_seconds: Option<f64>,
 }
 
 /// The scene of a file, or the paper rig.
@@ -42,17 +45,23 @@ pub fn run(args: RunArgs) -> Result<()> {
         print!("{}", scene.to_toml());
         return Ok(());
     }
-    let mut result = glare::study::run_scene(&scene)?;
+    let plan = glare::study::plan::plan_scene(&scene)?;
+    if let Some(budget) = args.max_seconds {
+        plan.check_budget(budget)?;
+    }
+    common::announce_estimate(plan.estimated_total_s);
+    let mut result = plan.compute()?;
     let written = glare::report::write_scene_report(&args.out, &mut result, started)?;
     if args.json {
         common::print_json(&written.json)?;
     } else {
         print!("{}", glare::report::scene_summary(&result));
         println!(
-            "\nreport: {}  ({} plots)  in {:.2} s",
+            "\nreport: {}  ({} plots)  in {:.2} s (plan estimated {:.2} s)",
             written.markdown_path.display(),
             written.plots.len(),
-            result.elapsed_s
+            result.elapsed_s,
+            plan.estimated_total_s
         );
     }
     Ok(())

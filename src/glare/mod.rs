@@ -363,6 +363,23 @@ impl GlareImage {
     }
 }
 
+/// The quadrature [`glare_image`] starts with for `setup`: (panels, points, window in degrees).
+/// Plans use it to estimate cost; the adaptive loop may refine it (it doubles at most a few
+/// times for tolerances down to 1e-10).
+pub fn initial_quadrature(setup: &ImageSetup) -> Result<(usize, usize, (f64, f64))> {
+    let (_, a, b) = setup.validate()?;
+    let omega = resolvable_omega(setup.panel_order, 1e3 * setup.tolerance);
+    let panels = match setup.fixed_panels {
+        Some(p) => p,
+        None => ((setup.x * (b - a) / (2.0 * omega)).ceil() as usize).max(1),
+    };
+    Ok((
+        panels,
+        panels.saturating_mul(setup.panel_order),
+        (rad_to_deg(a), rad_to_deg(b)),
+    ))
+}
+
 /// The image of paper Eq. 4 for `setup`, from the amplitudes of `source`.
 pub fn glare_image(setup: &ImageSetup, source: &dyn AmplitudeSource) -> Result<GlareImage> {
     let (theta0, a, b) = setup.validate()?;

@@ -10,6 +10,7 @@ pub mod figures;
 mod finite;
 pub mod image;
 pub mod orders;
+pub mod plan;
 mod scene;
 
 pub use finite::first_non_finite;

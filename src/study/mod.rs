@@ -16,11 +16,12 @@ pub mod convergence;
 mod figure;
 pub mod image;
 pub mod orders;
+pub mod plan;
 pub mod scene;
 mod spec;
 
 pub use figure::figures;
-pub use scene::{run_scene, AngleGlarePoints, LightResult, SceneResult};
+pub use scene::{run_scene, run_scene_cached, AngleGlarePoints, LightResult, SceneResult};
 pub use spec::{PanelSpec, StudyFile, WGridSpec, MAX_PANELS, MAX_STUDY_ORDER};
 
 use crate::debye::Component;
@@ -36,6 +37,9 @@ use crate::units::size_parameter;
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// Peaks of one order's own image are reported down to this fraction of that image's maximum
@@ -203,17 +207,59 @@ pub fn run_study(study: &StudyFile) -> Result<StudyResult> {
 
 /// Computes every panel of `study` with media already resolved at its temperature.
 pub fn run_study_with(study: &StudyFile, media: &Media) -> Result<StudyResult> {
+    run_study_cached(study, media, &CoefficientCache::default())
+}
+
+/// Mie coefficients computed once per (x, m) and shared by the panels, lights and sweep points
+/// that need them (thread-safe: two threads asking for the same sphere compute it once).
+#[derive(Default)]
+pub struct CoefficientCache {
+    entries: Mutex<HashMap<[u64; 3], Arc<Mutex<Option<Arc<MieAmplitudes>>>>>>,
+    computed: AtomicUsize,
+}
+
+impl CoefficientCache {
+    /// The Mie amplitudes of (x, m) with the default term rule, computed on first use.
+    pub fn get(&self, x: f64, m: Complex64) -> Result<Arc<MieAmplitudes>> {
+        let key = [x.to_bits(), m.re.to_bits(), m.im.to_bits()];
+        let entry = {
+            let mut map = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            map.entry(key).or_default().clone()
+        };
+        let mut slot = entry.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(mie) = slot.as_ref() {
+            return Ok(mie.clone());
+        }
+        let mie = Arc::new(MieAmplitudes::new(x, m, TermRule::default())?);
+        self.computed.fetch_add(1, Ordering::Relaxed);
+        *slot = Some(mie.clone());
+        Ok(mie)
+    }
+
+    /// How many coefficient sets were computed (not taken from the cache).
+    pub fn computed(&self) -> usize {
+        self.computed.load(Ordering::Relaxed)
+    }
+}
+
+/// [`run_study_with`] taking the Mie coefficients from `cache`.
+pub fn run_study_cached(
+    study: &StudyFile,
+    media: &Media,
+    cache: &CoefficientCache,
+) -> Result<StudyResult> {
     study.validate()?;
     let rel = media.relative_index(study.temperature_c, study.wavelength_nm)?;
     let x = size_parameter(study.diameter_mm, study.wavelength_nm, rel.n_surrounding.re)?;
     let m = rel.m_relative;
-    let mie = MieAmplitudes::new(x, m, TermRule::default())?;
+    let mie = cache.get(x, m)?;
+    let mie = mie.as_ref();
     let w = study.w.grid()?;
     let panels: Vec<PanelResult> = study
         .panel
         .par_iter()
         .enumerate()
-        .map(|(i, spec)| run_panel(study, spec, i, x, m, &mie, &w))
+        .map(|(i, spec)| run_panel(study, spec, i, x, m, mie, &w))
         .collect::<Result<_>>()?;
     Ok(StudyResult {
         name: study.name.clone(),

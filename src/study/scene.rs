@@ -5,7 +5,7 @@
 //! azimuth and at the optimal azimuth. [`crate::report`] turns the result into Markdown, JSON
 //! and plots.
 
-use super::{run_study, StudyFile, StudyResult};
+use super::{run_study_cached, CoefficientCache, StudyFile, StudyResult};
 use crate::error::Result;
 use crate::go::{self, BandSpread, GlarePoint, GoOptions, Rainbow};
 use crate::rig::{self, PlacementOptions, Recommendation, RigGlarePoints};
@@ -122,6 +122,11 @@ pub fn go_options(scene: &Scene) -> Result<GoOptions> {
 
 /// Computes `scene` (validated first; its media resolved once).
 pub fn run_scene(scene: &Scene) -> Result<SceneResult> {
+    run_scene_cached(scene, &CoefficientCache::default())
+}
+
+/// [`run_scene`] with the Mie coefficients of the wave images taken from (and left in) `cache`.
+pub fn run_scene_cached(scene: &Scene, cache: &CoefficientCache) -> Result<SceneResult> {
     let start = std::time::Instant::now();
     scene.validate()?;
     let media = Media::resolve(
@@ -133,7 +138,7 @@ pub fn run_scene(scene: &Scene) -> Result<SceneResult> {
     let lights = scene
         .lights
         .iter()
-        .map(|light| compute_light(scene, &media, light, &options))
+        .map(|light| compute_light(scene, &media, light, &options, cache))
         .collect::<Result<Vec<_>>>()?;
     let rainbow_dispersion = rainbow_dispersion(&media, scene.temperature_c)?;
     let placement = rig::recommend_with(
@@ -238,6 +243,7 @@ fn compute_light(
     media: &Media,
     light: &Light,
     options: &GoOptions,
+    cache: &CoefficientCache,
 ) -> Result<LightResult> {
     let rel = media.relative_index(scene.temperature_c, light.peak_nm)?;
     let (n_particle, n_surrounding, m) =
@@ -282,7 +288,7 @@ fn compute_light(
     };
     let (wave, wave_spec) = if scene.outputs.images {
         let spec = wave_study(scene, light, optimal_azimuth_deg);
-        (Some(run_study(&spec)?), Some(spec))
+        (Some(run_study_cached(&spec, media, cache)?), Some(spec))
     } else {
         (None, None)
     };
