@@ -7,10 +7,16 @@
 Best of --repeat runs after a warm-up (the JIT compile is not timed). scattnlay's S(theta) costs
 ~O(N^2) per angle here (minutes for a few dozen angles at x = 9942), so (a) for scattnlay is timed on
 --scattnlay-angles angles (evenly in 80..150) and extrapolated linearly to 20,000; the JSON says so.
-glare: `cargo run --release -- bench mie --json` (prints {"angles20000_s", "sizes1000_s"}); skipped
-with a message if the command is not there (or with --no-rust).
+  (c) the whole process `glare mie --x 9942 --m 1.3317+1e-8i --angles 80:150:0.0035 --json` against
+      miepython's S1_S2 on the same 20,001 angles and m (conj: 1.3317-1e-8j)
 
-Usage: python references/bench_peers.py [--repeat 3] [--scattnlay-angles 8] [--no-rust]
+The peer times are written to --out first (with the CPU's /proc/cpuinfo model name); then glare runs
+beside them: `target/release/glare bench mie --json --peers OUT` (glare computes the ratios from that
+file, which it accepts only from this CPU and under an hour old) and (c) is timed as a process, best of
+--repeat. GLARE_SIMD=avx512|avx2|portable (or --simd) picks glare's kernel. scattnlay is skipped
+if not installed; glare with --no-rust.
+
+Usage: python references/bench_peers.py [--repeat 3] [--scattnlay-angles 8] [--no-rust] [--simd avx2]
 Writes references/bench_peers.json.
 """
 import argparse
@@ -42,6 +48,21 @@ def best_of(fn, repeat):
     return min(times), times
 
 
+PROCESS_ANGLES = 80.0 + 0.0035 * np.arange(20001)  # 80:150:0.0035 as glare's --angles parses it
+PROCESS_ARGS = ["mie", "--x", "9942", "--m", "1.3317+1e-8i", "--angles", "80:150:0.0035", "--json"]
+
+
+def cpu_model():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
 def bench_miepython(repeat):
     import miepython
     assert miepython.USE_JIT, "miepython JIT is off"
@@ -52,9 +73,13 @@ def bench_miepython(repeat):
     miepython.efficiencies_mx(m, SIZES[:5])
     ta, ta_all = best_of(lambda: miepython.S1_S2(m, X_ANGLES, mu, norm="wiscombe"), repeat)
     tb, tb_all = best_of(lambda: miepython.efficiencies_mx(m, SIZES), repeat)
+    mu_p = np.cos(np.radians(PROCESS_ANGLES))
+    tc, tc_all = best_of(lambda: miepython.S1_S2(complex(M, -1e-8), X_ANGLES, mu_p, norm="wiscombe"),
+                         repeat)
     from importlib.metadata import version
     return {"version": "miepython %s, numba %s, JIT on" % (version("miepython"), version("numba")),
-            "angles20000_s": ta, "sizes1000_s": tb, "angles_runs": ta_all, "sizes_runs": tb_all}
+            "angles20000_s": ta, "sizes1000_s": tb, "angles_runs": ta_all, "sizes_runs": tb_all,
+            "process_workload_s": tc, "process_workload_runs": tc_all}
 
 
 def bench_scattnlay(repeat, n_sub):
@@ -77,35 +102,31 @@ def bench_scattnlay(repeat, n_sub):
             "angles_measured": {"1": t1, str(n_sub): tn}, "sizes1000_s": tb, "sizes_runs": tb_all}
 
 
-def bench_glare():
-    main_rs = os.path.join(ROOT, "src", "main.rs")
-    has = os.path.exists(os.path.join(ROOT, "src", "cli", "bench.rs"))
-    if os.path.exists(main_rs):
-        with open(main_rs) as f:
-            has = has or ("bench" in f.read().lower())
-    if not has:
-        return None, "glare has no `bench mie` command yet (no src/cli/bench.rs, no 'bench' in src/main.rs): skipped"
-    cmd = ["cargo", "run", "--release", "--quiet", "--", "bench", "mie", "--json"]
-    try:
-        p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=3600)
-    except Exception as e:
-        return None, "running %s failed: %s" % (" ".join(cmd), e)
+def bench_glare(peers_file, repeat):
+    """glare bench mie with the peer times of `peers_file`, then the whole `glare mie` process."""
+    build = ["cargo", "build", "--release", "--quiet"]
+    p = subprocess.run(build, cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        return None, "`%s` exited %d: %s" % (" ".join(build), p.returncode, p.stderr.strip()[-300:])
+    exe = os.path.join(ROOT, "target", "release", "glare")
+    cmd = [exe, "bench", "mie", "--json", "--repeat", str(repeat), "--peers", peers_file]
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=3600)
     if p.returncode != 0:
         return None, "`%s` exited %d: %s" % (" ".join(cmd), p.returncode, p.stderr.strip()[-300:])
-    for line in reversed(p.stdout.strip().splitlines()):
-        try:
-            d = json.loads(line)
-            if "angles20000_s" in d:
-                d["command"] = " ".join(cmd)
-                return d, None
-        except ValueError:
-            continue
     try:
         d = json.loads(p.stdout)
-        d["command"] = " ".join(cmd)
-        return d, None
     except ValueError:
         return None, "could not parse glare's output: %s" % p.stdout[-300:]
+    d["command"] = " ".join(cmd)
+    proc = [exe] + PROCESS_ARGS
+
+    def once():
+        subprocess.run(proc, cwd=ROOT, stdout=subprocess.DEVNULL, check=True)
+
+    once()  # warm the page cache
+    tc, tc_all = best_of(once, repeat)
+    d["process"] = {"command": " ".join(proc), "wall_s": tc, "runs": tc_all}
+    return d, None
 
 
 def main():
@@ -113,12 +134,15 @@ def main():
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--scattnlay-angles", type=int, default=8)
     ap.add_argument("--no-rust", action="store_true")
+    ap.add_argument("--simd", choices=["avx512", "avx2", "portable"], help="GLARE_SIMD for glare")
     ap.add_argument("--out", default=os.path.join(HERE, "bench_peers.json"))
     args = ap.parse_args()
+    if args.simd:
+        os.environ["GLARE_SIMD"] = args.simd
     res = {
         "work": {"angles20000": "S1,S2 at 20000 angles evenly in 80..150 deg, x=9942, m=1.3317",
                  "sizes1000": "qext,qsca,qback,g for 1000 x evenly in [1,1000], m=1.3317"},
-        "machine": {"nproc": os.cpu_count(), "cpu": platform.processor() or platform.machine(),
+        "machine": {"nproc": os.cpu_count(), "cpu_model": cpu_model(), "arch": platform.machine(),
                     "loadavg_start": os.getloadavg(), "python": platform.python_version()},
         "command": "python " + " ".join([os.path.relpath(sys.argv[0])] + sys.argv[1:]),
         "date_utc": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -126,12 +150,17 @@ def main():
     print("miepython ...", flush=True)
     res["miepython"] = bench_miepython(args.repeat)
     print("scattnlay ...", flush=True)
-    res["scattnlay"] = bench_scattnlay(args.repeat, args.scattnlay_angles)
+    try:
+        res["scattnlay"] = bench_scattnlay(args.repeat, args.scattnlay_angles)
+    except ImportError as e:
+        res["scattnlay"] = {"skipped": "not installed (%s)" % e}
+    with open(args.out, "w") as f:  # the peers first: glare reads them from this file
+        json.dump(res, f, indent=1)
     if args.no_rust:
         g, msg = None, "skipped (--no-rust)"
     else:
-        print("glare ...", flush=True)
-        g, msg = bench_glare()
+        print("glare (GLARE_SIMD=%s) ..." % os.environ.get("GLARE_SIMD", "best"), flush=True)
+        g, msg = bench_glare(args.out, args.repeat)
     res["glare"] = g if g is not None else {"skipped": msg}
     res["machine"]["loadavg_end"] = os.getloadavg()
     print()
@@ -151,6 +180,12 @@ def main():
         print("%-10s %16.4f %16.4f %12s %12s%s" % (name, r["angles20000_s"], r["sizes1000_s"], ra, rb, note))
     if g is None:
         print("ratios (peer/glare) need the glare side:", msg)
+    else:
+        mp = res["miepython"]["process_workload_s"]
+        gp = g["process"]["wall_s"]
+        res["process_ratio"] = {"miepython_s": mp, "glare_process_s": gp, "ratio": mp / gp}
+        print("whole process `glare %s`: %.4f s; miepython-JIT S1_S2 on the same angles %.4f s: %.1fx"
+              % (" ".join(PROCESS_ARGS), gp, mp, mp / gp))
     with open(args.out, "w") as f:
         json.dump(res, f, indent=1)
     print("wrote", os.path.relpath(args.out))

@@ -10,6 +10,7 @@
 //! files, prints, or knows about the command line.
 
 pub mod error;
+pub mod simd;
 pub mod units;
 
 pub mod airy;

@@ -167,7 +167,15 @@ fn convergence_json_marks_wiscombe_and_reaches_rounding() {
 
 #[test]
 fn bench_mie_json_keys() {
-    let (code, stdout, stderr) = glare(&["bench", "mie", "--json", "--repeat", "1"]);
+    let (code, stdout, stderr) = glare(&[
+        "bench",
+        "mie",
+        "--json",
+        "--repeat",
+        "1",
+        "--peak-seconds",
+        "0.05",
+    ]);
     assert_eq!(code, 0, "{stderr}");
     let v: Value = serde_json::from_str(&stdout).unwrap();
     for key in [
@@ -177,8 +185,72 @@ fn bench_mie_json_keys() {
         "gflops",
         "model",
         "elapsed_s",
+        "efficiency",
+        "cpu",
     ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     assert!(v["gflops"].as_f64().unwrap() > 0.0);
+    // No peer was measured in this run, so no peer time or ratio is printed.
+    assert!(v["peers"].is_null(), "{}", v["peers"]);
+    assert_eq!(v["ratios"].as_array().unwrap().len(), 0);
+    assert!(!stdout.contains("miepython_jit_s"), "{stdout}");
+}
+
+#[test]
+fn bench_mie_peer_ratios_only_from_times_given() {
+    let (code, stdout, stderr) = glare(&[
+        "bench",
+        "mie",
+        "--workload",
+        "sizes",
+        "--repeat",
+        "1",
+        "--miepython-sizes-s",
+        "0.5",
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(stdout.contains("miepython-JIT (0.500 s)"), "{stdout}");
+    assert!(stdout.contains("from command line"), "{stdout}");
+    let (code, _, stderr) = glare(&["bench", "mie", "--miepython-angles-s", "-2"]);
+    assert_eq!(code, 2);
+    assert!(stderr.contains("miepython-angles-s"), "{stderr}");
+    // A peers file from another CPU is refused, naming what it says.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("peers.json");
+    std::fs::write(
+        &path,
+        r#"{"machine": {"cpu_model": "Elsewhere CPU 9000"}, "miepython": {"angles20000_s": 3.8}}"#,
+    )
+    .unwrap();
+    let (code, _, stderr) = glare(&["bench", "mie", "--peers", path.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stderr.contains("Elsewhere CPU 9000"), "{stderr}");
+}
+
+#[test]
+fn bench_mie_follows_glare_simd() {
+    let run = |simd: &str| {
+        Command::new(env!("CARGO_BIN_EXE_glare"))
+            .args([
+                "bench",
+                "mie",
+                "--workload",
+                "sizes",
+                "--repeat",
+                "1",
+                "--json",
+            ])
+            .env("GLARE_SIMD", simd)
+            .output()
+            .unwrap()
+    };
+    let out = run("portable");
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["model"]["kernel"], "portable");
+    let out = run("sse9");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("GLARE_SIMD") && err.contains("sse9"), "{err}");
 }

@@ -205,54 +205,19 @@ fn run_blocks<const L: usize>(
     slab
 }
 
-/// The compiled versions of the kernel.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Simd {
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    Portable,
-}
-
-/// The versions this CPU can run, fastest first.
-pub(crate) fn available() -> Vec<Simd> {
-    let mut out = Vec::new();
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
-            out.push(Simd::Avx512);
-        }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            out.push(Simd::Avx2);
-        }
-    }
-    out.push(Simd::Portable);
-    out
-}
-
-/// Name of the version [`amplitude_sums`] runs on this CPU.
-pub(crate) fn name(simd: Simd) -> &'static str {
-    match simd {
-        #[cfg(target_arch = "x86_64")]
-        Simd::Avx512 => "avx512",
-        #[cfg(target_arch = "x86_64")]
-        Simd::Avx2 => "avx2+fma",
-        Simd::Portable => "portable",
-    }
-}
+use crate::simd::{available, Isa};
 
 /// S1, S2 of every component of `table` at every cosine μ = cos θ: `result[k] = (s1, s2)`.
 pub(crate) fn amplitude_sums(
     table: &WeightTable,
     mu: &[f64],
 ) -> Vec<(Vec<Complex64>, Vec<Complex64>)> {
-    amplitude_sums_with(available()[0], table, mu)
+    amplitude_sums_with(crate::simd::active(), table, mu)
 }
 
 /// As [`amplitude_sums`] with a chosen version (which must be in [`available`]).
 pub(crate) fn amplitude_sums_with(
-    simd: Simd,
+    simd: Isa,
     table: &WeightTable,
     mu: &[f64],
 ) -> Vec<(Vec<Complex64>, Vec<Complex64>)> {
@@ -268,7 +233,7 @@ pub(crate) fn amplitude_sums_with(
     let k = table.components;
     match simd {
         #[cfg(target_arch = "x86_64")]
-        Simd::Avx512 => {
+        Isa::Avx512 => {
             assert!(available().contains(&simd), "AVX-512 not available");
             // SAFETY: the CPU features were checked just above.
             let slab = run_blocks::<L512>(table, &steps, mu, |t, s, m, a| unsafe {
@@ -277,7 +242,7 @@ pub(crate) fn amplitude_sums_with(
             unpack::<L512>(k, mu.len(), &slab)
         }
         #[cfg(target_arch = "x86_64")]
-        Simd::Avx2 => {
+        Isa::Avx2 => {
             assert!(available().contains(&simd), "AVX2+FMA not available");
             // SAFETY: the CPU features were checked just above.
             let slab = run_blocks::<L256>(table, &steps, mu, |t, s, m, a| unsafe {
@@ -285,7 +250,7 @@ pub(crate) fn amplitude_sums_with(
             });
             unpack::<L256>(k, mu.len(), &slab)
         }
-        Simd::Portable => {
+        _ => {
             let slab = run_blocks::<L256>(table, &steps, mu, blocks_portable);
             unpack::<L256>(k, mu.len(), &slab)
         }

@@ -350,9 +350,9 @@ pub fn amplitudes(
 }
 
 /// Which SIMD version of the shared amplitude kernel runs on this CPU
-/// ("avx512", "avx2+fma" or "portable").
+/// ("avx512", "avx2" or "portable"; see [`crate::simd`]).
 pub fn simd_kernel_name() -> &'static str {
-    kernel::name(kernel::available()[0])
+    crate::simd::active().name()
 }
 
 /// As [`amplitudes`], at scattering angles in radians (0…π) for quadrature grids:

@@ -109,47 +109,22 @@ unsafe fn block_avx2(terms: &[Term], mu: &[f64; LANES], out: &mut [[f64; 4]; LAN
     block_generic(terms, mu, out)
 }
 
-#[derive(Clone, Copy)]
-enum Kernel {
-    #[cfg(target_arch = "x86_64")]
-    Avx512,
-    #[cfg(target_arch = "x86_64")]
-    Avx2,
-    Generic,
-}
+use crate::simd::Isa;
 
-fn pick_kernel() -> Kernel {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("fma") {
-            return Kernel::Avx512;
-        }
-        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
-            return Kernel::Avx2;
-        }
-    }
-    Kernel::Generic
-}
-
-/// Which SIMD version of the amplitude kernel this CPU runs ("avx512", "avx2+fma" or "generic").
+/// Which SIMD version of the amplitude kernel runs ("avx512", "avx2" or "portable"; see
+/// [`crate::simd`]).
 pub fn simd_kernel_name() -> &'static str {
-    match pick_kernel() {
-        #[cfg(target_arch = "x86_64")]
-        Kernel::Avx512 => "avx512",
-        #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => "avx2+fma",
-        Kernel::Generic => "generic",
-    }
+    crate::simd::active().name()
 }
 
-fn run_block(kernel: Kernel, terms: &[Term], mu: &[f64; LANES], out: &mut [[f64; 4]; LANES]) {
+fn run_block(kernel: Isa, terms: &[Term], mu: &[f64; LANES], out: &mut [[f64; 4]; LANES]) {
     match kernel {
-        // SAFETY: the CPU features were detected at run time in `pick_kernel`.
+        // SAFETY: `simd::active` only selects instruction sets detected on this CPU.
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx512 => unsafe { block_avx512(terms, mu, out) },
+        Isa::Avx512 => unsafe { block_avx512(terms, mu, out) },
         #[cfg(target_arch = "x86_64")]
-        Kernel::Avx2 => unsafe { block_avx2(terms, mu, out) },
-        Kernel::Generic => block_generic(terms, mu, out),
+        Isa::Avx2 => unsafe { block_avx2(terms, mu, out) },
+        _ => block_generic(terms, mu, out),
     }
 }
 
@@ -158,7 +133,7 @@ fn run_block(kernel: Kernel, terms: &[Term], mu: &[f64; LANES], out: &mut [[f64;
 /// coefficients or a Debye-series part of them. Parallel over blocks of angles.
 pub fn amplitude_sums(a: &[Complex64], b: &[Complex64], mu: &[f64]) -> Vec<(Complex64, Complex64)> {
     let terms = terms_table(a, b);
-    let kernel = pick_kernel();
+    let kernel = crate::simd::active();
     let blocks: Vec<&[f64]> = mu.chunks(LANES).collect();
     let per_block: Vec<[[f64; 4]; LANES]> = blocks
         .par_iter()

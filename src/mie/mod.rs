@@ -38,6 +38,7 @@
 //!   [`GlareError`] names the field.
 
 mod amplitudes;
+pub mod bench;
 mod coefficients;
 mod efficiencies;
 mod riccati;

@@ -232,14 +232,7 @@ pub(crate) fn sweep(
 /// instruction instead of a libm call, and the hot loops are compiled for it.
 #[inline]
 pub(crate) fn has_fma() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
+    crate::simd::active() != crate::simd::Isa::Portable
 }
 
 #[cfg(target_arch = "x86_64")]
