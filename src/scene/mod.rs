@@ -11,7 +11,7 @@ mod media;
 pub use media::{check_model_name, Media};
 
 use crate::error::{GlareError, Result};
-use crate::geometry::{LightPosition, PinholeCamera, Side};
+use crate::geometry::{LightPosition, PinholeCamera, Side, SphericalCap};
 use serde::{Deserialize, Serialize};
 
 /// The particle: a drop (or a bubble, with `medium = "air"` and a liquid surrounding).
@@ -22,6 +22,72 @@ pub struct Droplet {
     pub diameter_mm: f64,
     /// Refractive-index model name (see `glare index --list`).
     pub medium: String,
+    /// Contact angle γ of a sessile drop on a horizontal substrate, degrees in (0, 180): the drop
+    /// is the spherical cap whose outward normals make ≤ γ with the vertical. Absent: a free
+    /// sphere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle_deg: Option<f64>,
+    /// Minimum receding contact angle γ_r (≤ γ) the drop reaches during the experiment: the
+    /// placement keeps the p = 0 glare points on the drop down to it (paper section 4.1).
+    /// Absent: γ_r = γ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receding_contact_angle_deg: Option<f64>,
+}
+
+impl Droplet {
+    /// The sessile cap of contact angle γ, or `None` for a free sphere.
+    pub fn cap(&self) -> Result<Option<SphericalCap>> {
+        self.contact_angle_deg.map(SphericalCap::new).transpose()
+    }
+
+    /// The receding contact angle the placement must allow for: γ_r, else γ; `None` for a free
+    /// sphere.
+    pub fn design_contact_angle_deg(&self) -> Option<f64> {
+        self.receding_contact_angle_deg.or(self.contact_angle_deg)
+    }
+
+    /// Checks γ in (0°, 180°), γ_r in (0°, γ], and that γ_r comes with γ.
+    pub fn validate_contact_angles(&self) -> Result<()> {
+        let open = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 && v < 180.0 {
+                Ok(())
+            } else {
+                Err(GlareError::invalid(
+                    field,
+                    v,
+                    "an angle in (0, 180) degrees",
+                ))
+            }
+        };
+        if let Some(g) = self.contact_angle_deg {
+            open("droplet.contact_angle_deg", g)?;
+        }
+        if let Some(r) = self.receding_contact_angle_deg {
+            open("droplet.receding_contact_angle_deg", r)?;
+            match self.contact_angle_deg {
+                None => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        "a receding contact angle together with droplet.contact_angle_deg \
+                         (a free sphere has no contact line)",
+                    ))
+                }
+                Some(g) if r > g => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        format!(
+                            "an angle ≤ the contact angle droplet.contact_angle_deg = {g}° \
+                             (the contact angle recedes from γ down to γ_r)"
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A light source. `azimuth_deg` is the paper's azimuth: the scattering angle between the light's
@@ -172,25 +238,32 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// The paper's rig (section 2.2): a 2 mm water drop in air at 20 °C, red 632 nm and green
-    /// 521 nm lateral LEDs, blue 455 nm backlight; lights at the 95° azimuth of the experiments.
+    /// The paper's rig (section 2.2) and sessile drop (section 4.1): a 2 mm water drop in air at
+    /// 20 °C on SiOx (γ = 80°, receding to γ_r = 66°), red 632 nm on the right and green 521 nm
+    /// on the left, both at the experiment's θ = 95°, Φ = 45° (sections 3.3, 4.2), blue 455 nm
+    /// backlight. `glare recommend` / the report's placement section say where they should go.
     pub fn paper_rig() -> Scene {
         Scene {
-            name: "paper rig: 2 mm water drop in air, red/green lateral LEDs, blue backlight"
+            name: "paper rig: 2 mm water drop on a SiOx substrate (γ = 80°, γ_r = 66°), red/green \
+                   lateral LEDs at θ = 95°, Φ = 45°, blue backlight"
                 .into(),
             temperature_c: 20.0,
             droplet: Droplet {
                 diameter_mm: 2.0,
                 medium: "water-iapws".into(),
+                // Paper section 4.1: equilibrium and minimum receding contact angle on SiOx.
+                contact_angle_deg: Some(80.0),
+                receding_contact_angle_deg: Some(66.0),
             },
             surrounding: "air".into(),
+            // Paper sections 3.3 and 4.2: θ = 95°, Φ = 45°, red right, green left.
             lights: vec![
                 Light {
                     name: "red".into(),
                     peak_nm: 632.0,
                     fwhm_nm: 17.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
+                    elevation_deg: 45.0,
                     side: Side::Right,
                 },
                 Light {
@@ -198,8 +271,8 @@ impl Scene {
                     peak_nm: 521.0,
                     fwhm_nm: 32.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
-                    side: Side::Right,
+                    elevation_deg: 45.0,
+                    side: Side::Left,
                 },
             ],
             backlight: Light {
@@ -252,6 +325,7 @@ impl Scene {
     /// Checks every field against its documented domain.
     pub fn validate(&self) -> Result<()> {
         limits::diameter_mm("droplet.diameter_mm", self.droplet.diameter_mm)?;
+        self.droplet.validate_contact_angles()?;
         limits::temperature_c("temperature_c", self.temperature_c)?;
         check_model_name(&self.droplet.medium, self.temperature_c)?;
         check_model_name(&self.surrounding, self.temperature_c)?;
@@ -314,9 +388,11 @@ mod tests {
     fn older_scene_files_without_side_or_camera_geometry_still_parse() {
         let mut value: toml::Value = toml::from_str(&Scene::paper_rig().to_toml()).unwrap();
         let table = value.as_table_mut().unwrap();
-        for light in table["lights"].as_array_mut().unwrap() {
-            light.as_table_mut().unwrap().remove("side");
-        }
+        // The red light stands on the default side (right); green keeps its "left".
+        table["lights"].as_array_mut().unwrap()[0]
+            .as_table_mut()
+            .unwrap()
+            .remove("side");
         table["backlight"].as_table_mut().unwrap().remove("side");
         let camera = table["camera"].as_table_mut().unwrap();
         for key in [
@@ -328,7 +404,7 @@ mod tests {
             camera.remove(key);
         }
         let text = toml::to_string(&value).unwrap();
-        assert!(!text.contains("side ="));
+        assert_eq!(text.matches("side =").count(), 1);
         let scene = Scene::from_toml(&text, "old.toml").unwrap();
         assert_eq!(scene, Scene::paper_rig());
         let camera = scene.camera.pinhole().unwrap();
