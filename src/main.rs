@@ -31,6 +31,13 @@ enum Command {
     Recommend(cli::recommend::RecommendArgs),
     /// What a scene or sweep will compute: steps, why, estimated seconds, accuracy, what is skipped.
     Plan(cli::plan::PlanArgs),
+    /// Sweep θ, Φ, side, λ, diameter, temperature, contact angle; points streamed to DIR/points.jsonl.
+    #[command(
+        after_help = "Examples:\n  glare sweep studies/elevation-sweep.toml --out sweep\n  glare sweep studies/elevation-sweep.toml --out part0 --shard 0/4\n  glare sweep studies/elevation-sweep.toml --out sweep --resume"
+    )]
+    Sweep(cli::sweep::SweepArgs),
+    /// Combine the shard directories of one sweep into the unsharded points.jsonl.
+    Merge(cli::sweep::MergeArgs),
     /// Refractive index of a medium, and relative to its surrounding.
     #[command(
         after_help = "Examples:\n  glare index --wavelength 632 --temperature 20 --json\n  glare index --list"
@@ -87,6 +94,8 @@ fn main() {
         Command::Run(args) => cli::run::run(args),
         Command::Recommend(args) => cli::recommend::run(args),
         Command::Plan(args) => cli::plan::run(args),
+        Command::Sweep(args) => cli::sweep::run(args),
+        Command::Merge(args) => cli::sweep::run_merge(args),
         Command::Index(args) => cli::index::run(args),
         Command::Orders(args) => cli::orders::run(args),
         Command::Rainbow(args) => cli::rainbow::run(args),

@@ -16,3 +16,4 @@ pub mod rainbow;
 pub mod recommend;
 pub mod run;
 pub mod study;
+pub mod sweep;

@@ -12,6 +12,7 @@ pub mod image;
 pub mod orders;
 pub mod plan;
 mod scene;
+pub mod sweep;
 
 pub use finite::first_non_finite;
 pub use scene::{

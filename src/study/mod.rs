@@ -19,6 +19,7 @@ pub mod orders;
 pub mod plan;
 pub mod scene;
 mod spec;
+pub mod sweep;
 
 pub use figure::figures;
 pub use scene::{run_scene, run_scene_cached, AngleGlarePoints, LightResult, SceneResult};
@@ -210,11 +211,14 @@ pub fn run_study_with(study: &StudyFile, media: &Media) -> Result<StudyResult> {
     run_study_cached(study, media, &CoefficientCache::default())
 }
 
+/// One cached sphere, filled by the first thread that asks for it.
+type CacheSlot = Mutex<Option<Arc<MieAmplitudes>>>;
+
 /// Mie coefficients computed once per (x, m) and shared by the panels, lights and sweep points
 /// that need them (thread-safe: two threads asking for the same sphere compute it once).
 #[derive(Default)]
 pub struct CoefficientCache {
-    entries: Mutex<HashMap<[u64; 3], Arc<Mutex<Option<Arc<MieAmplitudes>>>>>>,
+    entries: Mutex<HashMap<[u64; 3], Arc<CacheSlot>>>,
     computed: AtomicUsize,
 }
 

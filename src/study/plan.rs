@@ -369,3 +369,137 @@ pub fn plan_scene(scene: &Scene) -> Result<Plan> {
         scene: scene.clone(),
     })
 }
+
+/// The plan of a sweep (run as `shards` shards, each taking its share of the points).
+pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<Plan> {
+    let threads = rayon::current_num_threads().max(1);
+    let n = sweep.points.len();
+    let share = 1.0 / shards.unwrap_or(1).max(1) as f64;
+    let thetas: Vec<f64> = sweep
+        .points
+        .iter()
+        .map(|p| {
+            crate::geometry::LightPosition {
+                azimuth_deg: p.azimuth_deg,
+                elevation_deg: p.elevation_deg,
+                side: p.side,
+            }
+            .scattering_angle_deg()
+        })
+        .collect();
+    let window = thetas
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| (a.0.min(*t), a.1.max(*t)));
+    let mut wavelengths: Vec<f64> = sweep.points.iter().map(|p| p.wavelength_nm).collect();
+    wavelengths.sort_by(f64::total_cmp);
+    wavelengths.dedup();
+    let mut steps = vec![PlanStep {
+        name: "go_points".into(),
+        model: "go".into(),
+        reason: format!(
+            "GO glare points per order on the image plane (visibility, intensity, cap status) \
+             and rainbow distances at each of {n} points"
+        ),
+        inputs: StepInputs {
+            window_deg: Some(window),
+            wavelengths_nm: wavelengths.clone(),
+            angles: Some(n),
+            ..StepInputs::default()
+        },
+        estimated_s: share * n as f64 * GO_CALL_S / threads as f64,
+        accuracy: "ray optics (see the scene plan for its error at each x)".into(),
+    }];
+    let mut skipped = vec![
+        Skipped {
+            name: "placement".into(),
+            reason: "a sweep places no lights; it evaluates the positions it is given".into(),
+        },
+        Skipped {
+            name: "rainbow_dispersion".into(),
+            reason: "not asked by a sweep".into(),
+        },
+    ];
+    if sweep.file.outputs.images {
+        let mut spheres: Vec<[u64; 3]> = Vec::new();
+        let (mut mie_s, mut image_s, mut debye_s) = (0.0, 0.0, 0.0);
+        let (mut q_lo, mut q_hi) = (usize::MAX, 0usize);
+        let (mut x_lo, mut x_hi) = (f64::INFINITY, 0.0f64);
+        for (i, &theta) in thetas.iter().enumerate() {
+            let (x, m) = sweep.size(i)?;
+            let scene = sweep.point_scene(i)?;
+            let spec = wave_study(&scene, &scene.lights[0], None);
+            let key = [x.to_bits(), m.to_bits(), 0];
+            if !spheres.contains(&key) {
+                spheres.push(key);
+                mie_s += COSTS.seconds(Model::Mie, x, 0) + COSTS.seconds(Model::DebyeOrder, x, 0);
+            }
+            let mut setup = ImageSetup::new(x, theta, Lens::HalfAngleDeg(spec.half_aperture_deg));
+            setup.tolerance = spec.tolerance;
+            let (_, points, _) = initial_quadrature(&setup)?;
+            let (a, b) = image_seconds(x, points, spec.imaged_orders(&spec.orders).len());
+            image_s += a;
+            debye_s += b;
+            q_lo = q_lo.min(points);
+            q_hi = q_hi.max(points);
+            x_lo = x_lo.min(x);
+            x_hi = x_hi.max(x);
+        }
+        let par = share / threads as f64;
+        let inputs = StepInputs {
+            window_deg: Some(window),
+            wavelengths_nm: wavelengths,
+            x: Some(x_hi),
+            quadrature_points: Some(q_hi),
+            ..StepInputs::default()
+        };
+        steps.push(PlanStep {
+            name: "mie".into(),
+            model: "mie".into(),
+            reason: format!(
+                "Mie coefficients, once per (wavelength, size, temperature): {} set(s) shared by \
+                 {n} points",
+                spheres.len()
+            ),
+            inputs: StepInputs {
+                terms: Some(mie::wiscombe_terms(x_hi)),
+                ..inputs.clone()
+            },
+            estimated_s: mie_s * share,
+            accuracy: "full double precision".into(),
+        });
+        steps.push(PlanStep {
+            name: "image".into(),
+            model: "image".into(),
+            reason: format!(
+                "wave-optics image at each point's Θ (x {x_lo:.0}…{x_hi:.0}, {q_lo}…{q_hi} \
+                 quadrature points)"
+            ),
+            inputs: inputs.clone(),
+            estimated_s: image_s * par,
+            accuracy: "quadrature to 1e-6 of the image peak".into(),
+        });
+        steps.push(PlanStep {
+            name: "debye".into(),
+            model: "debye".into(),
+            reason: "one image per Debye order, to give each image peak its order".into(),
+            inputs,
+            estimated_s: debye_s * par,
+            accuracy: "quadrature to 1e-6 of the total image's peak".into(),
+        });
+    } else {
+        skipped.push(Skipped {
+            name: "mie, debye, image".into(),
+            reason: "the sweep asks for no images ([outputs] images = false)".into(),
+        });
+    }
+    let estimated_total_s = steps.iter().map(|s| s.estimated_s).sum();
+    Ok(Plan {
+        name: sweep.file.name.clone(),
+        steps,
+        skipped,
+        estimated_total_s,
+        glare_point_models: Vec::new(),
+        threads,
+        scene: sweep.scene.clone(),
+    })
+}

@@ -1,0 +1,117 @@
+//! `glare sweep FILE --out DIR`: a sweep over θ, Φ, side, λ, diameter, temperature and contact
+//! angle, streamed point by point to DIR/points.jsonl (resumable, shardable; run and written by
+//! `glare::report::sweep`), with a progress bar on a terminal. `glare merge` joins shards.
+
+use crate::cli::common::{announce_estimate, print_json};
+use anyhow::{Context, Result};
+use clap::Args;
+use glare::report::sweep::{merge, run_sweep, RunOptions, Shard};
+use glare::scene::Scene;
+use glare::study::sweep::{Sweep, SweepFile};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+pub struct SweepArgs {
+    /// Sweep file (TOML: name, scene, [sweep] axes, [outputs]).
+    pub file: PathBuf,
+    /// Output directory (sweep.json, points.jsonl, plots/).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Run only the points with index % n == i (0 ≤ i < n).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Continue an interrupted run in --out: finished points are skipped.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Refuse (exit 2) a sweep estimated above this many seconds.
+    #[arg(long)]
+    pub max_seconds: Option<f64>,
+    /// Print the run summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Shard directories of one sweep.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Directory for the merged points.jsonl (and plots).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// A sweep file with its scene (`default` or a path relative to the sweep file).
+pub fn load_sweep(path: &Path) -> Result<Sweep> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("reading sweep file {}", path.display()))?;
+    let file = SweepFile::from_toml_str(&text, &path.display().to_string())?;
+    let scene = if file.scene == "default" {
+        Scene::paper_rig()
+    } else {
+        let scene_path = path.parent().unwrap_or(Path::new(".")).join(&file.scene);
+        let text = std::fs::read_to_string(&scene_path)
+            .with_context(|| format!("reading scene file {}", scene_path.display()))?;
+        Scene::from_toml(&text, &scene_path.display().to_string())?
+    };
+    Ok(Sweep::new(file, scene)?)
+}
+
+pub fn run(args: SweepArgs) -> Result<()> {
+    let sweep = load_sweep(&args.file)?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
+    let plan = glare::study::plan::plan_sweep(&sweep, shard.map(|s| s.count))?;
+    if let Some(budget) = args.max_seconds {
+        plan.check_budget(budget)?;
+    }
+    if !args.quiet {
+        announce_estimate(plan.estimated_total_s);
+    }
+    let n = sweep
+        .points
+        .len()
+        .div_ceil(shard.map_or(1, |s| s.count));
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::stderr())
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed} (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let options = RunOptions {
+        shard,
+        resume: args.resume,
+    };
+    let summary = run_sweep(&sweep, &args.out, options, &|_| bar.inc(1))?;
+    bar.finish_and_clear();
+    if args.json {
+        return print_json(&summary);
+    }
+    println!(
+        "{}: {} of {} points computed ({} already done), {} coefficient sets, {:.2} s → {}",
+        sweep.file.name,
+        summary.computed,
+        summary.shard_points,
+        summary.already_done,
+        summary.coefficient_sets,
+        summary.elapsed_s,
+        args.out.join("points.jsonl").display()
+    );
+    for p in &summary.plots {
+        println!("plot: {}", args.out.join(p).display());
+    }
+    Ok(())
+}
+
+pub fn run_merge(args: MergeArgs) -> Result<()> {
+    let n = merge(&args.dirs, &args.out)?;
+    println!("{n} points → {}", args.out.join("points.jsonl").display());
+    Ok(())
+}
