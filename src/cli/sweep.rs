@@ -72,10 +72,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if !args.quiet {
         announce_estimate(plan.estimated_total_s);
     }
-    let n = sweep
-        .points
-        .len()
-        .div_ceil(shard.map_or(1, |s| s.count));
+    let n = sweep.points.len().div_ceil(shard.map_or(1, |s| s.count));
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
     } else {

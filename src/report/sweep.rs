@@ -164,7 +164,11 @@ pub fn run_sweep(
     let mine: Vec<usize> = (0..sweep.points.len())
         .filter(|i| options.shard.is_none_or(|s| s.contains(*i)))
         .collect();
-    let todo: Vec<usize> = mine.iter().copied().filter(|i| !done.contains_key(i)).collect();
+    let todo: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|i| !done.contains_key(i))
+        .collect();
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)
@@ -245,7 +249,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<usize> {
     std::fs::create_dir_all(out).map_err(|e| io_err(out, e))?;
     write_atomic(
         &out.join("sweep.json"),
-        serde_json::to_string_pretty(&description).map_err(json_err)?.as_bytes(),
+        serde_json::to_string_pretty(&description)
+            .map_err(json_err)?
+            .as_bytes(),
     )?;
     write_sorted(&out.join("points.jsonl"), &all)?;
     write_plots(out, &all)?;
@@ -275,6 +281,16 @@ pub fn sweep_figures(points: &[PointRecord]) -> Vec<Figure> {
         .collect();
     orders.sort_unstable();
     orders.dedup();
+    // a map per order that is visible somewhere (p = 0 always)
+    orders.retain(|&p| {
+        p == 0
+            || points.iter().any(|r| {
+                r.glare_points
+                    .iter()
+                    .flatten()
+                    .any(|g| g.p == p && g.visible)
+            })
+    });
     let mut figs = Vec::new();
     for &p in &orders {
         let mut fig = Figure::new(
@@ -284,7 +300,12 @@ pub fn sweep_figures(points: &[PointRecord]) -> Vec<Figure> {
         );
         let (mut yes, mut no) = (Vec::new(), Vec::new());
         for r in points {
-            let here: Vec<_> = r.glare_points.iter().flatten().filter(|g| g.p == p).collect();
+            let here: Vec<_> = r
+                .glare_points
+                .iter()
+                .flatten()
+                .filter(|g| g.p == p)
+                .collect();
             let at = (r.point.azimuth_deg, r.point.elevation_deg);
             if here.iter().any(|g| g.visible) {
                 yes.push(at);
@@ -292,8 +313,13 @@ pub fn sweep_figures(points: &[PointRecord]) -> Vec<Figure> {
                 no.push(at);
             }
         }
-        fig.series.push(Series::points("visible", yes, plot::palette(p as usize % 8)));
-        fig.series.push(Series::points("not visible", no, plot::Rgb(200, 200, 200)));
+        fig.series.push(Series::points(
+            "visible",
+            yes,
+            plot::palette(p as usize % 8),
+        ));
+        fig.series
+            .push(Series::points("not visible", no, plot::Rgb(200, 200, 200)));
         figs.push(fig);
     }
     let mut pos = Figure::new(
@@ -313,7 +339,11 @@ pub fn sweep_figures(points: &[PointRecord]) -> Vec<Figure> {
             })
             .collect();
         if !pts.is_empty() {
-            pos.series.push(Series::points(format!("p = {p}"), pts, plot::palette(p as usize % 8)));
+            pos.series.push(Series::points(
+                format!("p = {p}"),
+                pts,
+                plot::palette(p as usize % 8),
+            ));
         }
     }
     figs.push(pos);

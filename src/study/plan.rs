@@ -389,7 +389,9 @@ pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<
         .collect();
     let window = thetas
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| (a.0.min(*t), a.1.max(*t)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| {
+            (a.0.min(*t), a.1.max(*t))
+        });
     let mut wavelengths: Vec<f64> = sweep.points.iter().map(|p| p.wavelength_nm).collect();
     wavelengths.sort_by(f64::total_cmp);
     wavelengths.dedup();

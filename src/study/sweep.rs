@@ -248,7 +248,11 @@ impl Sweep {
         let t = axis(&s.temperature_c, "temperature_c", scene.temperature_c)?;
         let gamma: Vec<Option<f64>> = match &s.contact_angle_deg {
             None => vec![scene.droplet.contact_angle_deg],
-            Some(v) => v.expand("sweep.contact_angle_deg")?.into_iter().map(Some).collect(),
+            Some(v) => v
+                .expand("sweep.contact_angle_deg")?
+                .into_iter()
+                .map(Some)
+                .collect(),
         };
         // the shared validators, once per value
         for (i, v) in az.iter().enumerate() {
@@ -282,17 +286,25 @@ impl Sweep {
                 }
             }
         }
-        let total = [az.len(), el.len(), sides.len(), wl.len(), d.len(), t.len(), gamma.len()]
-            .iter()
-            .try_fold(1usize, |a, n| a.checked_mul(*n))
-            .filter(|n| *n <= MAX_SWEEP_POINTS)
-            .ok_or_else(|| {
-                GlareError::invalid(
-                    "sweep",
-                    "too many points",
-                    format!("at most {MAX_SWEEP_POINTS} points (the product of the axes)"),
-                )
-            })?;
+        let total = [
+            az.len(),
+            el.len(),
+            sides.len(),
+            wl.len(),
+            d.len(),
+            t.len(),
+            gamma.len(),
+        ]
+        .iter()
+        .try_fold(1usize, |a, n| a.checked_mul(*n))
+        .filter(|n| *n <= MAX_SWEEP_POINTS)
+        .ok_or_else(|| {
+            GlareError::invalid(
+                "sweep",
+                "too many points",
+                format!("at most {MAX_SWEEP_POINTS} points (the product of the axes)"),
+            )
+        })?;
         let mut points = Vec::with_capacity(total);
         for &wavelength_nm in &wl {
             for &diameter_mm in &d {
@@ -350,8 +362,10 @@ impl Sweep {
         scene.droplet.diameter_mm = pt.diameter_mm;
         scene.temperature_c = pt.temperature_c;
         scene.droplet.contact_angle_deg = pt.contact_angle_deg;
-        if let (Some(r), Some(g)) = (scene.droplet.receding_contact_angle_deg, pt.contact_angle_deg)
-        {
+        if let (Some(r), Some(g)) = (
+            scene.droplet.receding_contact_angle_deg,
+            pt.contact_angle_deg,
+        ) {
             scene.droplet.receding_contact_angle_deg = Some(r.min(g));
         }
         Ok(scene)
@@ -362,7 +376,9 @@ impl Sweep {
         let pt = self.points.get(index).ok_or_else(|| {
             GlareError::invalid("index", index, format!("0..{}", self.points.len()))
         })?;
-        let rel = self.media.relative_index(pt.temperature_c, pt.wavelength_nm)?;
+        let rel = self
+            .media
+            .relative_index(pt.temperature_c, pt.wavelength_nm)?;
         let x = size_parameter(pt.diameter_mm, pt.wavelength_nm, rel.n_surrounding.re)?;
         Ok((x, rel.m_relative.re))
     }
@@ -373,7 +389,9 @@ impl Sweep {
         let scene = self.point_scene(index)?;
         let pt = self.points[index];
         let light = &scene.lights[0];
-        let rel = self.media.relative_index(pt.temperature_c, pt.wavelength_nm)?;
+        let rel = self
+            .media
+            .relative_index(pt.temperature_c, pt.wavelength_nm)?;
         let m = rel.m_relative.re;
         let x = size_parameter(pt.diameter_mm, pt.wavelength_nm, rel.n_surrounding.re)?;
         let cap = scene.droplet.cap()?;
@@ -411,7 +429,12 @@ impl Sweep {
             let panel = &study.panels[0];
             Some(PointImage {
                 peaks: panel.peaks.iter().map(ImagePeak::from).collect(),
-                visible_orders: panel.orders.iter().filter(|o| o.visible).map(|o| o.p).collect(),
+                visible_orders: panel
+                    .orders
+                    .iter()
+                    .filter(|o| o.visible)
+                    .map(|o| o.p)
+                    .collect(),
                 mie_terms: study.mie_terms,
                 quadrature_points: panel.quadrature_points,
                 relative_error_estimate: panel.relative_error_estimate,
