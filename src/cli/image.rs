@@ -2,7 +2,7 @@
 //! Lorenz–Mie amplitudes, monochromatic or summed over an LED spectrum (computed in
 //! `glare::study::image`).
 
-use super::common::{print_json, write_atomic, SphereArgs, Timer};
+use super::common::{print_json, write_atomic, LightArgs, SphereArgs, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
 use glare::glare::{w_grid, Lens, PeakCriteria};
@@ -14,9 +14,14 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct ImageArgs {
-    /// Scattering angle θ0 of the light in degrees (0…180; > 90 is back-scatter).
+    /// Azimuth θ of the light in degrees (0…180; > 90 is back-scatter); the scattering angle
+    /// when --elevation is 0.
     #[arg(long)]
     pub theta: f64,
+    /// Elevation and side of the light: the image is taken at Θ (cos Θ = cos θ cos Φ) along
+    /// the trace of the scattering plane.
+    #[command(flatten)]
+    pub light: LightArgs,
     #[command(flatten)]
     pub sphere: SphereArgs,
     /// Half-aperture angle b/l of the lens in degrees, in (0, 90). Default 3.6 when no other
@@ -182,7 +187,8 @@ pub fn run(args: ImageArgs) -> Result<()> {
             min_separation: args.peak_separation,
         },
     };
-    let result = lib::compute_image(&request)?;
+    let light = args.light.position(args.theta)?;
+    let (result, placement) = lib::compute_light_image(&light, &request)?;
     let elapsed = timer.elapsed_s();
     if let Some(path) = &args.plot {
         let bytes = plot::render(
@@ -193,9 +199,11 @@ pub fn run(args: ImageArgs) -> Result<()> {
     }
     if args.json {
         let mut out = report::image::image_json(&result)?;
+        report::image::place_image_json(&mut out, &placement)?;
         out["elapsed_s"] = json!(elapsed);
         print_json(&out)?;
     } else {
+        print!("{}", report::image::placement_lines(&placement));
         print!(
             "{}",
             report::image::image_table(&result, args.peak_floor, args.peak_separation, elapsed)

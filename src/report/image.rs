@@ -3,7 +3,7 @@
 use super::require_finite;
 use crate::error::Result;
 use crate::plot::{self, Figure, Rgb, Series, VLine};
-use crate::study::image::ImageResult;
+use crate::study::image::{ImageResult, LightImagePlacement};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -50,6 +50,45 @@ pub fn image_json(r: &ImageResult) -> Result<Value> {
         out["orders"] = Value::Object(map);
     }
     Ok(out)
+}
+
+/// Adds the light of the 3D rig to an image's JSON: `theta_deg` becomes the light's azimuth,
+/// `scattering_angle_deg` the angle the image was computed at, with `elevation_deg`, `side`,
+/// the trace `trace` and `uv` on every peak.
+pub fn place_image_json(out: &mut Value, placement: &LightImagePlacement) -> Result<()> {
+    require_finite(placement, "placement")?;
+    out["theta_deg"] = json!(placement.theta_deg);
+    out["scattering_angle_deg"] = json!(placement.scattering_angle_deg);
+    out["elevation_deg"] = json!(placement.elevation_deg);
+    out["side"] = json!(placement.side);
+    out["trace"] = json!(placement.trace);
+    if let Some(peaks) = out["peaks"].as_array_mut() {
+        for (peak, uv) in peaks.iter_mut().zip(&placement.peaks_uv) {
+            peak["uv"] = json!(uv);
+        }
+    }
+    Ok(())
+}
+
+/// The light's line above the image table: where the image lies on the image plane.
+pub fn placement_lines(placement: &LightImagePlacement) -> String {
+    let mut out = format!(
+        "light θ = {}°, Φ = {}°, {} → scattering angle Θ = {:.6}°; image along ê = ({:.4}, {:.4})\n",
+        placement.theta_deg,
+        placement.elevation_deg,
+        placement.side,
+        placement.scattering_angle_deg,
+        placement.trace[0],
+        placement.trace[1]
+    );
+    for uv in &placement.peaks_uv {
+        let _ = writeln!(
+            out,
+            "  peak at (u, v) = ({:+.5}, {:+.5}) drop radii",
+            uv[0], uv[1]
+        );
+    }
+    out
 }
 
 /// The terminal table: the setup, the accuracy reached and the peaks.

@@ -468,3 +468,49 @@ fn orders_text(list: &[usize]) -> String {
             .join(",")
     }
 }
+
+/// Where the image of a light of the 3D rig lies on the camera's image plane (PHYSICS.md "Rig
+/// geometry"): the image is the one at the light's scattering angle Θ (`cos Θ = cos θ cos Φ`)
+/// and runs along the unit trace ê of its scattering plane, so a peak at `w` is seen at
+/// `(u, v) = w·ê` drop radii.
+#[derive(Debug, Clone, Serialize)]
+pub struct LightImagePlacement {
+    /// The light's azimuth θ (the `--theta` of `glare image`), degrees.
+    pub theta_deg: f64,
+    pub elevation_deg: f64,
+    pub side: crate::geometry::Side,
+    pub scattering_angle_deg: f64,
+    /// ê, pointing to the light's side.
+    pub trace: [f64; 2],
+    /// (u, v) of every peak of the image, in the order of `ImageResult::peaks`.
+    pub peaks_uv: Vec<[f64; 2]>,
+}
+
+/// The glare-point image of a light at `light`: `request` computed at the light's scattering
+/// angle (its own `theta_deg` is replaced), with the image-plane position of every peak. At
+/// Φ = 0 on the right this is `compute_image` at θ, with `(u, v) = (w, 0)`.
+pub fn compute_light_image(
+    light: &crate::geometry::LightPosition,
+    request: &ImageRequest,
+) -> Result<(ImageResult, LightImagePlacement)> {
+    let plane = crate::rig::scattering_plane(light)?;
+    let scattering_angle_deg = light.scattering_angle_deg();
+    let request = ImageRequest {
+        theta_deg: scattering_angle_deg,
+        ..request.clone()
+    };
+    let result = compute_image(&request)?;
+    let placement = LightImagePlacement {
+        theta_deg: light.azimuth_deg,
+        elevation_deg: light.elevation_deg,
+        side: light.side,
+        scattering_angle_deg,
+        trace: plane.trace(),
+        peaks_uv: result
+            .peaks
+            .iter()
+            .map(|p| plane.image_position(p.w))
+            .collect(),
+    };
+    Ok((result, placement))
+}
