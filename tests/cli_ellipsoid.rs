@@ -238,3 +238,45 @@ fn bad_input_exits_2_naming_the_field() {
         assert!(err.contains(field), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn study_writes_figs_13_to_17_and_refuses_a_bad_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = concat!(env!("CARGO_MANIFEST_DIR"), "/studies/ellipsoid.toml");
+    let out = dir.path().join("out");
+    let o = glare(&["ellipsoid", "study", study, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for k in 13..=17 {
+        let png = std::fs::read(out.join(format!("ellipsoid-fig{k}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+    }
+    let v: Value =
+        serde_json::from_slice(&std::fs::read(out.join("ellipsoid.json")).unwrap()).unwrap();
+    assert_eq!(v["sweep"]["aspects"].as_array().unwrap().len(), 9);
+    assert!(v["model"].as_str().unwrap().contains("Newton"));
+    assert!(v["elapsed_s"].as_f64().unwrap() >= 0.0);
+    // Unknown field, bad grid, missing scene: exit 2, the field named, nothing written.
+    for (text, field) in [
+        ("name = \"bad\"\nrotation = 3\n", "rotation"),
+        (
+            "name = \"bad\"\nrotations_deg = [0.0, 180.0, -1.0]\n",
+            "rotations_deg",
+        ),
+        ("name = \"bad\"\nscene = \"missing.toml\"\n", "missing.toml"),
+    ] {
+        let file = dir.path().join("bad.toml");
+        std::fs::write(&file, text).unwrap();
+        let bad_out = dir.path().join("bad-out");
+        let o = glare(&[
+            "ellipsoid",
+            "study",
+            file.to_str().unwrap(),
+            "--out",
+            bad_out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{text}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(field), "{text}: {err}");
+        assert!(!bad_out.join("bad-fig13.png").exists());
+    }
+}

@@ -35,19 +35,25 @@
 //! the residual (the test of the ellipsoid assumption when there are more values than unknowns),
 //! and the uncertainty from a pixel error through the Jacobian.
 //!
-//! # Sweeps ([`sweep`])
-//! Δ against φ, one curve per A, for each light: paper Figs. 15 and 17.
+//! # Sweeps ([`sweep`]) and figures ([`run_study`], [`study_plots`])
+//! Δ against φ, one curve per A, for each light: paper Figs. 15 and 17. A study file
+//! ([`EllipsoidStudy`], `studies/ellipsoid.toml`) gives Figs. 13–17: camera views
+//! ([`fig13_views`]), geometry and Δ ([`fig14_geometry`]), top view with the beams
+//! ([`fig16_top_view`]), the sweeps.
 
 mod body;
 mod drop;
+mod figures;
 mod inverse;
 mod reflect;
 mod rig;
+mod study;
 mod sweep;
 mod transmit;
 
 pub use body::{tangent_basis, Ellipsoid};
 pub use drop::{ContourBox, EllipsoidDrop, EllipsoidShape, Substrate};
+pub use figures::{fig13_views, fig14_geometry, fig16_top_view, light_colour};
 pub use inverse::{
     inverse, InverseOptions, InverseResult, InverseSolver, Measurement, Solution, Uncertainty,
 };
@@ -58,6 +64,10 @@ pub use reflect::{
 pub use rig::{
     Backlight, ContourSummary, EllipsoidRig, EllipsoidSummary, ForwardOptions, ForwardResult,
     GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary,
+};
+pub use study::{
+    run_study, study_plots, CurveExtremes, EllipsoidStudy, EllipsoidStudyResult, GridSpec,
+    ShapeSpec, StudyPlot, ViewsSpec,
 };
 pub use sweep::{sweep, sweep_figures, SweepCurve, SweepLight, SweepResult, MAX_SWEEP_POINTS};
 pub use transmit::{refract, solve_transmission, transmission_cross_section, Transmission};

@@ -3,6 +3,7 @@
 
 mod forward;
 mod inverse;
+mod study;
 mod sweep;
 
 use super::common::{print_json, Timer};
@@ -26,6 +27,8 @@ pub enum EllipsoidCommand {
     Inverse(inverse::InverseArgs),
     /// Δ against φ, one curve per A, for each light (paper Figs. 15 and 17).
     Sweep(sweep::SweepArgs),
+    /// Paper Figs. 13–17 from a study file (studies/ellipsoid.toml).
+    Study(study::StudyArgs),
 }
 
 #[derive(Args, Debug)]
@@ -47,6 +50,7 @@ pub fn run(args: EllipsoidArgs) -> Result<()> {
         EllipsoidCommand::Forward(a) => forward::forward(a, timer),
         EllipsoidCommand::Inverse(a) => inverse::inverse(a, timer),
         EllipsoidCommand::Sweep(a) => sweep::sweep(a, timer),
+        EllipsoidCommand::Study(a) => study::study(a, timer),
     }
 }
 
