@@ -280,3 +280,32 @@ fn study_writes_figs_13_to_17_and_refuses_a_bad_file() {
         assert!(!bad_out.join("bad-fig13.png").exists());
     }
 }
+
+#[test]
+fn readme_examples_are_what_the_commands_print() {
+    let readme =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let mut checked = 0;
+    let mut lines = readme.lines().peekable();
+    while let Some(line) = lines.next() {
+        let Some(cmd) = line.strip_prefix("$ glare ellipsoid ") else {
+            continue;
+        };
+        let mut want = Vec::new();
+        while let Some(next) = lines.peek() {
+            if next.starts_with('$') || next.starts_with("```") {
+                break;
+            }
+            want.push(lines.next().unwrap().to_string());
+        }
+        let mut args = vec!["ellipsoid"];
+        args.extend(cmd.split_whitespace());
+        let out = glare(&args);
+        assert!(out.status.success(), "{cmd}");
+        let got = String::from_utf8_lossy(&out.stdout);
+        let got: Vec<&str> = got.lines().take(want.len()).collect();
+        assert_eq!(got, want, "README: glare ellipsoid {cmd}");
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+}
