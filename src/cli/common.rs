@@ -267,6 +267,16 @@ impl Timer {
     }
 }
 
+/// Seconds above which a command prints its plan's estimate before starting.
+pub const ANNOUNCE_ABOVE_S: f64 = 10.0;
+
+/// Prints "estimated … s" on stderr when the estimate is above [`ANNOUNCE_ABOVE_S`].
+pub fn announce_estimate(estimated_s: f64) {
+    if estimated_s > ANNOUNCE_ABOVE_S {
+        eprintln!("plan: estimated {estimated_s:.0} s (glare plan shows the steps; --max-seconds refuses)");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -307,15 +317,5 @@ mod tests {
         assert!(parse_angles("a", "").is_err());
         assert!(parse_angles("a", "190").is_err());
         assert!(parse_angles("a", "10:5:1").is_err());
-    }
-}
-
-/// Seconds above which a command prints its plan's estimate before starting.
-pub const ANNOUNCE_ABOVE_S: f64 = 10.0;
-
-/// Prints "estimated … s" on stderr when the estimate is above [`ANNOUNCE_ABOVE_S`].
-pub fn announce_estimate(estimated_s: f64) {
-    if estimated_s > ANNOUNCE_ABOVE_S {
-        eprintln!("plan: estimated {estimated_s:.0} s (glare plan shows the steps; --max-seconds refuses)");
     }
 }
