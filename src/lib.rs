@@ -13,6 +13,7 @@ pub mod units;
 pub mod debye;
 pub mod glare;
 pub mod go;
+pub mod imaging;
 pub mod medium;
 pub mod mie;
 pub mod plot;

@@ -58,6 +58,32 @@ enum Command {
     /// Error against number of terms / run time.
     #[command(after_help = "Example:\n  glare convergence mie --x 1000 --m 1.33 --plot conv.png")]
     Convergence(cli::convergence::ConvergenceArgs),
+    /// Colour crosstalk matrix T from LED spectra and camera curves (ASC, paper Eqs. 11–13).
+    #[command(
+        after_help = "Example:\n  glare crosstalk --lights blue=references/spectra/blue_455.csv,green=references/spectra/green_521.csv,red=references/spectra/red_632.csv --camera references/spectra/camera_rgb.csv --lens references/spectra/lens_apo.csv --out T.json"
+    )]
+    Crosstalk(cli::crosstalk::CrosstalkArgs),
+    /// Crosstalk matrix from calibration frames, one recording per light (ISC).
+    #[command(
+        after_help = "Example:\n  glare calibrate --light blue=cal/blue --light green=cal/green --light red=cal/red --percentile 99.9 --out T.json"
+    )]
+    Calibrate(cli::calibrate::CalibrateArgs),
+    /// Separate recorded RGB frames into one image per light, with clipping masks.
+    #[command(
+        after_help = "Example:\n  glare correct --matrix T.json --input recording/ --output corrected/ --dark 64 --resume"
+    )]
+    Correct(cli::correct::CorrectArgs),
+    /// Mean channel intensities before/after correction per frame, one light on (paper Fig. 6).
+    #[command(
+        name = "crosstalk-metric",
+        after_help = "Example:\n  glare crosstalk-metric --matrix T.json --input green-only/ --light green --plot fig6.png"
+    )]
+    CrosstalkMetric(cli::crosstalk_metric::CrosstalkMetricArgs),
+    /// Spread of n, rainbows, the p = 1 edge and θ_opt over an LED band (paper section 4.3).
+    #[command(
+        after_help = "Example:\n  glare dispersion --spectrum references/spectra/red_632.csv --json"
+    )]
+    Dispersion(cli::dispersion::DispersionArgs),
     /// Speed benchmarks (best of 3) for peer-timing scripts.
     #[command(after_help = "Example:\n  glare bench mie --json")]
     Bench(cli::bench::BenchArgs),
@@ -82,6 +108,11 @@ fn main() {
         Command::Image(args) => cli::image::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Study(args) => cli::study::run(args),
+        Command::Crosstalk(args) => cli::crosstalk::run(args),
+        Command::Calibrate(args) => cli::calibrate::run(args),
+        Command::Correct(args) => cli::correct::run(args),
+        Command::CrosstalkMetric(args) => cli::crosstalk_metric::run(args),
+        Command::Dispersion(args) => cli::dispersion::run(args),
     };
     if let Err(err) = result {
         eprintln!("error: {err:#}");

@@ -2,10 +2,15 @@
 //! presents the result (table or `--json`); none of them computes physics.
 
 pub mod bench;
+pub mod calibrate;
 pub mod common;
 pub mod convergence;
 pub mod convergence_image;
+pub mod correct;
+pub mod crosstalk;
+pub mod crosstalk_metric;
 pub mod debye;
+pub mod dispersion;
 pub mod image;
 pub mod index;
 pub mod mie;

@@ -40,6 +40,8 @@ pub enum SeriesStyle {
     Line,
     /// Filled circles, radius from `point_radii` or 3 px.
     Points,
+    /// A dashed polyline (e.g. raw values against corrected ones, paper Fig. 6).
+    Dashed,
 }
 
 /// One data series.
@@ -62,6 +64,13 @@ impl Series {
             color,
             style: SeriesStyle::Line,
             point_radii: None,
+        }
+    }
+    /// A dashed line series.
+    pub fn dashed(label: impl Into<String>, points: Vec<(f64, f64)>, color: Rgb) -> Self {
+        Series {
+            style: SeriesStyle::Dashed,
+            ..Series::line(label, points, color)
         }
     }
     /// A scatter series with 3 px markers.
@@ -395,7 +404,7 @@ where
             .map(|&(x, y)| Some((axis_value(x, log_x)?, axis_value(y, log_y)?)))
             .collect();
         let legend_drawn = match series.style {
-            SeriesStyle::Line => {
+            SeriesStyle::Line | SeriesStyle::Dashed => {
                 // Split the polyline at undrawable points so no false segment joins the gap.
                 // Values outside the y range (deep dips on a log axis) are clamped to its edge:
                 // plotters does not clip lines to the plotting area.
@@ -413,13 +422,29 @@ where
                 // zeros on a log axis): dense series are drawn 1 px wide, which has no joins.
                 let width = if series.points.len() > 200 { 1 } else { 2 };
                 let mut first = true;
+                let dashed = series.style == SeriesStyle::Dashed;
                 for run in runs.into_iter().filter(|r| !r.is_empty()) {
-                    let ann = chart
-                        .draw_series(LineSeries::new(run, color.stroke_width(width)))
-                        .map_err(plot_error)?;
+                    let ann = if dashed {
+                        chart.draw_series(DashedLineSeries::new(
+                            run,
+                            8,
+                            5,
+                            color.stroke_width(width),
+                        ))
+                    } else {
+                        chart.draw_series(LineSeries::new(run, color.stroke_width(width)))
+                    }
+                    .map_err(plot_error)?;
                     if first && !series.label.is_empty() {
                         ann.label(series.label.clone()).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                            // a 24 px sample: dashes of 6 px for a dashed series, solid otherwise
+                            let (dash, gap) = if dashed { (6, 4) } else { (100, 1) };
+                            plotters::element::DashedPathElement::new(
+                                vec![(x, y), (x + 24, y)],
+                                dash,
+                                gap,
+                                color.stroke_width(2),
+                            )
                         });
                         first = false;
                     }

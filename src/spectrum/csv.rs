@@ -92,3 +92,139 @@ pub(super) fn parse(text: &str, source: &str) -> Result<SpectralCurve> {
     }
     SpectralCurve::new(wavelengths, values)
 }
+
+/// A table `wavelength_nm,<name>,<name>…` with a mandatory header naming its columns.
+pub(super) struct Table {
+    pub names: Vec<String>,
+    pub wavelengths_nm: Vec<f64>,
+    /// One column of values per name.
+    pub columns: Vec<Vec<f64>>,
+}
+
+/// Parses a multi-column spectral table (camera channel sensitivities): one header line whose
+/// first field is the wavelength column and whose other fields name the value columns, then
+/// rows of numbers. The same separators and comments as [`parse`]; wavelengths > 0 and strictly
+/// increasing, values finite and ≥ 0; errors carry 1-based line numbers.
+pub(super) fn parse_table(text: &str, source: &str, what: &str) -> Result<Table> {
+    let mut names: Option<Vec<String>> = None;
+    let mut wavelengths = Vec::new();
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    for (index, raw) in text.lines().enumerate() {
+        let line_no = index + 1;
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let f = fields(line);
+        let Some(names) = names.as_ref() else {
+            if f.iter().all(|s| s.parse::<f64>().is_ok()) {
+                return Err(parse_error(
+                    source,
+                    line_no,
+                    format!(
+                        "a {what} table needs a header line first, e.g. `wavelength_nm,R,G,B` \
+                         (the names become the channel names); found numbers: {raw:?}"
+                    ),
+                ));
+            }
+            if f.len() < 2 {
+                return Err(parse_error(
+                    source,
+                    line_no,
+                    format!(
+                        "header {raw:?}: needs the wavelength column and at least one named column"
+                    ),
+                ));
+            }
+            let mut seen: Vec<String> = Vec::new();
+            for name in &f[1..] {
+                if seen.iter().any(|s| s == name) {
+                    return Err(parse_error(
+                        source,
+                        line_no,
+                        format!("header names column {name:?} twice; names must be unique"),
+                    ));
+                }
+                seen.push(name.to_string());
+            }
+            columns = vec![Vec::new(); seen.len()];
+            names = Some(seen);
+            continue;
+        };
+        if f.len() != names.len() + 1 {
+            return Err(parse_error(
+                source,
+                line_no,
+                format!(
+                    "expected {} columns (wavelength_nm, {}), found {}: {raw:?}",
+                    names.len() + 1,
+                    names.join(", "),
+                    f.len()
+                ),
+            ));
+        }
+        let mut row = Vec::with_capacity(f.len());
+        for (col, s) in f.iter().enumerate() {
+            let Ok(v) = s.parse::<f64>() else {
+                return Err(parse_error(
+                    source,
+                    line_no,
+                    format!("field {} ({:?}) is not a number: {raw:?}", col + 1, s),
+                ));
+            };
+            row.push(v);
+        }
+        let l = row[0];
+        if !(l.is_finite() && l > 0.0) {
+            return Err(parse_error(
+                source,
+                line_no,
+                format!("wavelength {l} nm: must be finite and > 0"),
+            ));
+        }
+        if let Some(&last) = wavelengths.last() {
+            if l <= last {
+                return Err(parse_error(
+                    source,
+                    line_no,
+                    format!("wavelength {l} nm not greater than the previous {last} nm (must increase strictly)"),
+                ));
+            }
+        }
+        for (name, &v) in names.iter().zip(&row[1..]) {
+            if !v.is_finite() || v < 0.0 {
+                return Err(parse_error(
+                    source,
+                    line_no,
+                    format!("{name} = {v} at {l} nm: {what} values must be finite and >= 0"),
+                ));
+            }
+        }
+        wavelengths.push(l);
+        for (column, &v) in columns.iter_mut().zip(&row[1..]) {
+            column.push(v);
+        }
+    }
+    let Some(names) = names else {
+        return Err(parse_error(
+            source,
+            text.lines().count().max(1),
+            format!("empty {what} table: expected a header `wavelength_nm,R,G,B` and data rows"),
+        ));
+    };
+    if wavelengths.len() < 2 {
+        return Err(parse_error(
+            source,
+            text.lines().count().max(1),
+            format!(
+                "{} data lines; a {what} table needs at least 2",
+                wavelengths.len()
+            ),
+        ));
+    }
+    Ok(Table {
+        names,
+        wavelengths_nm: wavelengths,
+        columns,
+    })
+}

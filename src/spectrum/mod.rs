@@ -16,13 +16,29 @@
 //!   extra. [`SpectralWeight::integrate_adaptive`] doubles the grid until two successive rules
 //!   agree to a tolerance and reports nodes, weights and the error estimate.
 //!
-//! The one file reader of the module is [`SpectralCurve::from_csv_file`].
+//! - [`CameraResponse`]: named camera channel sensitivities S_k(λ) from a `wavelength_nm,R,G,B`
+//!   table (any number of channels); [`transmittance_from_csv_file`] for a lens.
+//! - [`TransferMatrix`]: T from spectra (ASC, paper Eqs. 11–13) or from measured coefficients
+//!   (ISC), normalised, its (pseudo-)inverse C, condition number and overlap diagnostics, and
+//!   the matrix file `glare correct` reads.
+//! - [`band_dispersion`]: how n, the rainbows, the p = 1 edge and θ_opt move across an LED band.
+//!
+//! File readers: [`SpectralCurve::from_csv_file`], [`CameraResponse::from_csv_file`],
+//! [`transmittance_from_csv_file`], [`TransferMatrix::from_json_file`].
 
+mod camera;
 mod csv;
+mod dispersion;
 mod parametric;
 mod quadrature;
+mod transfer;
 
+pub use camera::{transmittance_from_csv_file, transmittance_from_csv_str, CameraResponse};
+pub use dispersion::{band_dispersion, BandDispersion, RainbowSpread, Spread, DEFAULT_SAMPLES};
 pub use quadrature::gauss_legendre;
+pub use transfer::{
+    CorrectionMethod, Overlap, TransferMatrix, ILL_CONDITIONED, MATRIX_FORMAT, SINGULAR,
+};
 
 use crate::error::{GlareError, Result};
 
@@ -188,15 +204,22 @@ impl SpectralCurve {
     /// Wavelength of the largest value and the full width at half maximum of the curve around
     /// it (half-maximum crossings by linear interpolation), nm.
     pub fn peak_and_fwhm(&self) -> (f64, f64) {
-        let (imax, &vmax) =
-            self.values
-                .iter()
-                .enumerate()
-                .fold(
-                    (0, &self.values[0]),
-                    |acc, (i, v)| if *v > *acc.1 { (i, v) } else { acc },
-                );
-        let half = 0.5 * vmax;
+        let (lo, hi) = self.half_maximum_band();
+        (self.wavelengths_nm[self.peak_index()], hi - lo)
+    }
+
+    fn peak_index(&self) -> usize {
+        self.values.iter().enumerate().fold(
+            0,
+            |best, (i, v)| if *v > self.values[best] { i } else { best },
+        )
+    }
+
+    /// The half-maximum crossings (λ_lo, λ_hi) around the peak, by linear interpolation, nm;
+    /// the grid ends where the curve does not fall below half its maximum.
+    pub fn half_maximum_band(&self) -> (f64, f64) {
+        let imax = self.peak_index();
+        let half = 0.5 * self.values[imax];
         let l = &self.wavelengths_nm;
         let v = &self.values;
         let mut left = l[0];
@@ -213,7 +236,22 @@ impl SpectralCurve {
                 break;
             }
         }
-        (l[imax], right - left)
+        (left, right)
+    }
+
+    /// The central band holding `fraction` of the curve's integral, (λ_lo, λ_hi) nm: each tail
+    /// outside holds (1 − fraction)/2 (exact for the piecewise-linear curve).
+    pub fn power_band(&self, fraction: f64) -> Result<(f64, f64)> {
+        if !(fraction.is_finite() && fraction > 0.0 && fraction < 1.0) {
+            return Err(GlareError::invalid(
+                "power fraction",
+                fraction,
+                "a number in (0, 1), e.g. 0.95",
+            ));
+        }
+        let weight = SpectralWeight::product(&[self])?;
+        let (band, _) = weight.trimmed(1.0 - fraction)?;
+        Ok(band.range_nm())
     }
 
     /// The pointwise product sampled on the union of both grids, restricted to the overlap of

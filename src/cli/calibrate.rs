@@ -1,0 +1,105 @@
+//! `glare calibrate`: the transfer matrix from calibration recordings, one per light with only
+//! that light on (ISC, paper section 2.3).
+
+use crate::cli::common::Timer;
+use crate::cli::crosstalk::{check_condition, named_path, report_matrix};
+use anyhow::{bail, Result};
+use clap::Args;
+use glare::imaging::{self, CalibrationOptions, Recording, Statistic};
+use glare::GlareError;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct CalibrateArgs {
+    /// `name=DIR` (or a file) per light, recorded with only that light on; repeat for every
+    /// light, in the order of the matrix's lights.
+    #[arg(long = "light", required = true)]
+    pub lights: Vec<String>,
+    /// Use this percentile of each channel (e.g. 99.9) instead of its maximum.
+    #[arg(long, conflicts_with = "mean")]
+    pub percentile: Option<f64>,
+    /// Use the mean of each channel instead of its maximum (unbiased by noise).
+    #[arg(long)]
+    pub mean: bool,
+    /// Saturation level in counts: pixels with any channel at or above it are excluded
+    /// (default: 255 or 65535 by bit depth).
+    #[arg(long)]
+    pub saturation: Option<u16>,
+    /// Dark level in counts, subtracted from every statistic: one value or R,G,B.
+    #[arg(long, value_delimiter = ',')]
+    pub dark: Vec<f64>,
+    /// Channel names of the frames.
+    #[arg(long, value_delimiter = ',', default_value = "R,G,B")]
+    pub channels: Vec<String>,
+    /// Write the matrix file that `glare correct` reads.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Make a condition number above this an error (default: a warning above 1e3).
+    #[arg(long)]
+    pub max_condition: Option<f64>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: CalibrateArgs) -> Result<()> {
+    let timer = Timer::start();
+    let mut sets = Vec::new();
+    for text in &args.lights {
+        let (name, path) = named_path("--light", text)?;
+        sets.push((name, Recording::open(&path)?));
+    }
+    let statistic = match (args.percentile, args.mean) {
+        (Some(p), _) => Statistic::Percentile(p),
+        (None, true) => Statistic::Mean,
+        (None, false) => Statistic::Max,
+    };
+    let options = CalibrationOptions {
+        statistic,
+        saturation: args.saturation,
+        dark: args.dark.clone(),
+        channels: args.channels.clone(),
+    };
+    let cal = imaging::calibrate(&sets, &options)?;
+    check_condition(&cal.matrix, args.max_condition)?;
+    let mut failures = Vec::new();
+    for l in &cal.lights {
+        eprintln!(
+            "{}: {} frames used from {}, {} pixels excluded (saturated), {} fully saturated frames, {} unreadable",
+            l.light,
+            l.frames_used,
+            l.input.display(),
+            l.pixels_excluded,
+            l.frames_fully_saturated.len(),
+            l.frames_failed.len()
+        );
+        for (name, e) in &l.frames_failed {
+            failures.push(format!("{} frame {name}: {e}", l.light));
+        }
+    }
+    let model = format!(
+        "ISC (paper section 2.3): per frame the {} of each channel over pixels with no channel ≥ saturation, \
+         minus dark, averaged over frames; columns normalised to a largest entry of 1",
+        statistic.describe()
+    );
+    let details = vec![("calibration", serde_json::to_value(&cal.lights)?)];
+    report_matrix(
+        &cal.matrix,
+        args.out.as_deref(),
+        args.json,
+        &timer,
+        model,
+        details,
+    )?;
+    if !failures.is_empty() {
+        for f in &failures {
+            eprintln!("failed: {f}");
+        }
+        bail!(GlareError::invalid(
+            "calibration frames",
+            format!("{} unreadable", failures.len()),
+            "readable 8/16-bit RGB frames (the matrix was computed from the others)",
+        ));
+    }
+    Ok(())
+}

@@ -1,0 +1,253 @@
+//! The crosstalk metric of paper Fig. 6: on a recording made with one light on, the mean of
+//! every channel before correction and of every light's image after it, per frame. A perfect
+//! correction leaves zero in every light but the one that was on; what remains is the residual
+//! crosstalk. Frames with clipped pixels are flagged: there the linear model breaks (Fig. 7).
+
+use super::correct::Corrector;
+use super::recording::{FrameInput, Recording};
+use crate::error::{GlareError, Result};
+use crate::plot::{Figure, Rgb, Series, VLine};
+use crate::spectrum::TransferMatrix;
+use std::sync::Mutex;
+
+/// One frame of the metric.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MetricFrame {
+    /// 1-based position in the recording.
+    pub index: usize,
+    pub name: String,
+    /// Mean of each input channel minus the dark level, counts.
+    pub channel_means: Vec<f64>,
+    /// Mean of each light's corrected image, not clamped (= C·channel means), counts.
+    pub light_means: Vec<f64>,
+    /// Mean of each light's corrected image as written in 16-bit output (clamped at 0).
+    pub light_means_clamped: Vec<f64>,
+    /// Pixels with a channel at the saturation level.
+    pub saturated_pixels: u64,
+    pub clipped: bool,
+    /// Largest |mean| of the other channels over the mean of the light's brightest channel
+    /// (the crosstalk before correction).
+    pub raw_crosstalk: f64,
+    /// Largest |mean| of the other lights over the mean of the active light after correction
+    /// (the residual crosstalk).
+    pub residual_crosstalk: f64,
+}
+
+/// The metric over a recording.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct CrosstalkMetric {
+    /// The light that was on.
+    pub light: String,
+    /// Its brightest channel in the normalised T.
+    pub brightest_channel: String,
+    pub channels: Vec<String>,
+    pub lights: Vec<String>,
+    pub frames: Vec<MetricFrame>,
+    /// Frames that could not be used: (name, error).
+    pub failed: Vec<(String, String)>,
+    pub clipped_frames: usize,
+    /// Medians over the frames without clipping (`None` if there are none).
+    pub median_raw_crosstalk: Option<f64>,
+    pub median_residual_crosstalk: Option<f64>,
+    /// Largest residual over the frames without clipping.
+    pub max_residual_crosstalk: Option<f64>,
+    /// Median residual over the clipped frames.
+    pub median_residual_crosstalk_clipped: Option<f64>,
+}
+
+/// Computes the metric for a recording made with only `light` on.
+pub fn crosstalk_metric(
+    recording: &Recording,
+    matrix: &TransferMatrix,
+    corrector: &Corrector,
+    light: &str,
+) -> Result<CrosstalkMetric> {
+    let li = matrix.light_index(light)?;
+    let kb = (0..matrix.channels().len())
+        .max_by(|&a, &b| matrix.normalized()[a][li].total_cmp(&matrix.normalized()[b][li]))
+        .unwrap_or(0);
+    type Row = (
+        usize,
+        usize,
+        String,
+        std::result::Result<MetricFrame, String>,
+    );
+    let rows: Mutex<Vec<Row>> = Mutex::new(Vec::new());
+    let reference = recording.reference_size();
+    recording.for_each_frame(&|_| false, |frame, input| {
+        let result = match input {
+            FrameInput::Read(Ok(f)) => match &reference {
+                Some(((w, h), from)) if (f.width(), f.height()) != (*w, *h) => Err(format!(
+                    "size {}×{} differs from the sequence's {w}×{h} (set by {})",
+                    f.width(),
+                    f.height(),
+                    from.display()
+                )),
+                _ => corrector.correct(&f).map_err(|e| e.to_string()).map(|c| {
+                    let s = &c.stats;
+                    let dark = corrector.dark();
+                    let channel_means: Vec<f64> = s
+                        .channel_means
+                        .iter()
+                        .zip(dark)
+                        .map(|(m, d)| m - d)
+                        .collect();
+                    let n = f.pixels() as f64;
+                    let clamped = c
+                        .lights
+                        .iter()
+                        .map(|p| p.data.iter().map(|&v| f64::from(v)).sum::<f64>() / n)
+                        .collect();
+                    MetricFrame {
+                        index: 0,
+                        name: frame.name.clone(),
+                        raw_crosstalk: ratio(&channel_means, kb),
+                        residual_crosstalk: ratio(&s.light_means, li),
+                        channel_means,
+                        light_means: s.light_means.clone(),
+                        light_means_clamped: clamped,
+                        saturated_pixels: s.saturated_pixels,
+                        clipped: s.saturated_pixels > 0,
+                    }
+                }),
+            },
+            FrameInput::Read(Err(e)) => Err(e.to_string()),
+            FrameInput::Skipped => return,
+        };
+        rows.lock().unwrap_or_else(|p| p.into_inner()).push((
+            frame.file_index,
+            frame.page,
+            frame.name,
+            result,
+        ));
+    });
+    let mut rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
+    rows.sort_by_key(|r| (r.0, r.1));
+    let mut frames = Vec::new();
+    let mut failed = Vec::new();
+    for (i, (_, _, name, r)) in rows.into_iter().enumerate() {
+        match r {
+            Ok(mut f) => {
+                f.index = i + 1;
+                frames.push(f);
+            }
+            Err(e) => failed.push((name, e)),
+        }
+    }
+    if frames.is_empty() {
+        return Err(GlareError::invalid(
+            "recording",
+            recording.input.display(),
+            format!("at least one readable RGB frame ({} failed)", failed.len()),
+        ));
+    }
+    let clean: Vec<&MetricFrame> = frames.iter().filter(|f| !f.clipped).collect();
+    let clipped: Vec<&MetricFrame> = frames.iter().filter(|f| f.clipped).collect();
+    let median_of = |v: Vec<f64>| median(v);
+    Ok(CrosstalkMetric {
+        light: light.to_string(),
+        brightest_channel: matrix.channels()[kb].clone(),
+        channels: matrix.channels().to_vec(),
+        lights: matrix.lights().to_vec(),
+        clipped_frames: clipped.len(),
+        median_raw_crosstalk: median_of(clean.iter().map(|f| f.raw_crosstalk).collect()),
+        median_residual_crosstalk: median_of(clean.iter().map(|f| f.residual_crosstalk).collect()),
+        max_residual_crosstalk: clean
+            .iter()
+            .map(|f| f.residual_crosstalk)
+            .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v)))),
+        median_residual_crosstalk_clipped: median_of(
+            clipped.iter().map(|f| f.residual_crosstalk).collect(),
+        ),
+        frames,
+        failed,
+    })
+}
+
+/// max_{j≠i} |v_j| / v_i (∞ when v_i ≤ 0).
+fn ratio(v: &[f64], i: usize) -> f64 {
+    let other = v
+        .iter()
+        .enumerate()
+        .filter(|&(j, _)| j != i)
+        .map(|(_, x)| x.abs())
+        .fold(0.0, f64::max);
+    if v[i] > 0.0 {
+        other / v[i]
+    } else {
+        f64::INFINITY
+    }
+}
+
+fn median(mut v: Vec<f64>) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
+}
+
+/// A colour for a channel or light name: red, green or blue when the name says so (R, G, B,
+/// red_632, …), else a palette colour.
+pub fn name_color(name: &str, fallback: usize) -> Rgb {
+    let n = name.to_ascii_lowercase();
+    if n == "r" || n.starts_with("red") {
+        Rgb(214, 39, 40)
+    } else if n == "g" || n.starts_with("green") {
+        Rgb(44, 160, 44)
+    } else if n == "b" || n.starts_with("blue") {
+        Rgb(31, 119, 180)
+    } else {
+        crate::plot::palette(fallback + 4)
+    }
+}
+
+/// The paper's Fig. 6 for this recording: mean intensity against frame, the raw channels
+/// dashed, the corrected lights solid, clipped frames marked by grey vertical lines.
+pub fn crosstalk_figure(metric: &CrosstalkMetric) -> Figure {
+    let mut fig = Figure::new(
+        format!(
+            "Crosstalk with only the {} light on: raw channels (dashed) and corrected images (solid)",
+            metric.light
+        ),
+        "frame",
+        "mean image intensity [counts]",
+    );
+    for (k, ch) in metric.channels.iter().enumerate() {
+        let pts = metric
+            .frames
+            .iter()
+            .map(|f| (f.index as f64, f.channel_means[k]))
+            .collect();
+        fig.series.push(Series::dashed(
+            format!("channel {ch} (raw)"),
+            pts,
+            name_color(ch, k),
+        ));
+    }
+    for (i, l) in metric.lights.iter().enumerate() {
+        let pts = metric
+            .frames
+            .iter()
+            .map(|f| (f.index as f64, f.light_means[i]))
+            .collect();
+        fig.series.push(Series::line(
+            format!("light {l} (corrected)"),
+            pts,
+            name_color(l, i),
+        ));
+    }
+    for f in metric.frames.iter().filter(|f| f.clipped) {
+        fig.vlines.push(VLine {
+            x: f.index as f64,
+            label: format!("clipped ({} px)", f.saturated_pixels),
+            color: Rgb(120, 120, 120),
+        });
+    }
+    fig
+}
