@@ -29,7 +29,7 @@ pub struct CrosstalkMetricArgs {
     /// Dark level in counts: one value or R,G,B.
     #[arg(long, value_delimiter = ',')]
     pub dark: Vec<f64>,
-    /// Write the Fig. 6-style plot (.png or .svg).
+    /// Write the Fig. 6-style plot (.png or .svg): mean intensities, and the crosstalk ratio.
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Write the per-frame table as CSV.
@@ -54,8 +54,11 @@ pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
     let metric = imaging::crosstalk_metric(&recording, &matrix, &corrector, &args.light)?;
     if let Some(path) = &args.plot {
         let format = plot::format_from_path(path)?;
-        let fig = imaging::crosstalk_figure(&metric);
-        common::write_atomic(path, &plot::render(&fig, format)?)?;
+        let figures = [
+            imaging::crosstalk_figure(&metric),
+            imaging::crosstalk_ratio_figure(&metric),
+        ];
+        common::write_atomic(path, &plot::render_grid(&figures, 2, (2000, 650), format)?)?;
     }
     if let Some(path) = &args.csv {
         common::write_atomic(path, csv_table(&metric).as_bytes())?;

@@ -242,12 +242,61 @@ pub fn crosstalk_figure(metric: &CrosstalkMetric) -> Figure {
             name_color(l, i),
         ));
     }
+    // whole decades, so that the log ticks fall on powers of ten
+    let positive = metric
+        .frames
+        .iter()
+        .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
+        .filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if lo <= hi {
+        fig.y_range = Some((
+            10f64.powf(lo.log10().floor()),
+            10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
+        ));
+    }
+    mark_clipped(&mut fig, metric);
+    fig
+}
+
+fn mark_clipped(fig: &mut Figure, metric: &CrosstalkMetric) {
     for f in metric.frames.iter().filter(|f| f.clipped) {
         fig.vlines.push(VLine {
             x: f.index as f64,
-            label: format!("clipped ({} px)", f.saturated_pixels),
+            label: "clipped".into(),
             color: Rgb(120, 120, 120),
         });
     }
+}
+
+/// The metric itself against frame, log scale: the largest other channel over the light's
+/// brightest channel before correction (dashed) and the largest other light over the light
+/// after correction (solid); clipped frames marked.
+pub fn crosstalk_ratio_figure(metric: &CrosstalkMetric) -> Figure {
+    let mut fig = Figure::new(
+        format!("Crosstalk ratio, only the {} light on", metric.light),
+        "frame",
+        "max |other| / active (log)",
+    );
+    fig.log_y = true;
+    let color = name_color(&metric.light, 0);
+    let pts = |f: fn(&MetricFrame) -> f64| -> Vec<(f64, f64)> {
+        metric
+            .frames
+            .iter()
+            .map(|m| (m.index as f64, f(m)))
+            .collect()
+    };
+    fig.series.push(Series::dashed(
+        "before correction (raw channels)",
+        pts(|m| m.raw_crosstalk),
+        color,
+    ));
+    fig.series.push(Series::line(
+        "after correction (lights)",
+        pts(|m| m.residual_crosstalk),
+        color,
+    ));
+    mark_clipped(&mut fig, metric);
     fig
 }

@@ -39,7 +39,10 @@ pub use io::{
     encode_tiff_rgb, image_kind, probe, read_frame, read_frames, write_atomic, write_frame,
     write_tiff_pages, ImageKind, TiffPages,
 };
-pub use metric::{crosstalk_figure, crosstalk_metric, name_color, CrosstalkMetric, MetricFrame};
+pub use metric::{
+    crosstalk_figure, crosstalk_metric, crosstalk_ratio_figure, name_color, CrosstalkMetric,
+    MetricFrame,
+};
 pub use mix::{mix_frame, MixOptions};
 pub use recording::{natural_cmp, page_name, FrameInput, FrameRef, Recording};
 pub use sequence::{
