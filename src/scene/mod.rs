@@ -1,9 +1,17 @@
 //! Scenes: the rig a job computes for — droplet, surrounding medium, lateral lights, backlight,
 //! camera — read from TOML or taken from the built-in default (the paper's rig, section 2.2).
 //!
-//! A scene says what it wants; validation happens here, once, with errors that name the field.
+//! A scene says what it wants; validation happens here, once, with errors that name the field
+//! (the limits of each quantity live in [`limits`], shared with study and sweep files and the
+//! CLI). [`Media`] resolves the index models of a scene once for every temperature it needs.
 
-use crate::error::{require_in_range, require_positive, GlareError, Result};
+pub mod limits;
+mod media;
+
+pub use media::{check_model_name, Media};
+
+use crate::error::{GlareError, Result};
+use crate::geometry::{LightPosition, PinholeCamera, Side, SphericalCap};
 use serde::{Deserialize, Serialize};
 
 /// The particle: a drop (or a bubble, with `medium = "air"` and a liquid surrounding).
@@ -14,6 +22,72 @@ pub struct Droplet {
     pub diameter_mm: f64,
     /// Refractive-index model name (see `glare index --list`).
     pub medium: String,
+    /// Contact angle γ of a sessile drop on a horizontal substrate, degrees in (0, 180): the drop
+    /// is the spherical cap whose outward normals make ≤ γ with the vertical. Absent: a free
+    /// sphere.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_angle_deg: Option<f64>,
+    /// Minimum receding contact angle γ_r (≤ γ) the drop reaches during the experiment: the
+    /// placement keeps the p = 0 glare points on the drop down to it (paper section 4.1).
+    /// Absent: γ_r = γ.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub receding_contact_angle_deg: Option<f64>,
+}
+
+impl Droplet {
+    /// The sessile cap of contact angle γ, or `None` for a free sphere.
+    pub fn cap(&self) -> Result<Option<SphericalCap>> {
+        self.contact_angle_deg.map(SphericalCap::new).transpose()
+    }
+
+    /// The receding contact angle the placement must allow for: γ_r, else γ; `None` for a free
+    /// sphere.
+    pub fn design_contact_angle_deg(&self) -> Option<f64> {
+        self.receding_contact_angle_deg.or(self.contact_angle_deg)
+    }
+
+    /// Checks γ in (0°, 180°), γ_r in (0°, γ], and that γ_r comes with γ.
+    pub fn validate_contact_angles(&self) -> Result<()> {
+        let open = |field: &str, v: f64| -> Result<()> {
+            if v.is_finite() && v > 0.0 && v < 180.0 {
+                Ok(())
+            } else {
+                Err(GlareError::invalid(
+                    field,
+                    v,
+                    "an angle in (0, 180) degrees",
+                ))
+            }
+        };
+        if let Some(g) = self.contact_angle_deg {
+            open("droplet.contact_angle_deg", g)?;
+        }
+        if let Some(r) = self.receding_contact_angle_deg {
+            open("droplet.receding_contact_angle_deg", r)?;
+            match self.contact_angle_deg {
+                None => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        "a receding contact angle together with droplet.contact_angle_deg \
+                         (a free sphere has no contact line)",
+                    ))
+                }
+                Some(g) if r > g => {
+                    return Err(GlareError::invalid(
+                        "droplet.receding_contact_angle_deg",
+                        r,
+                        format!(
+                            "an angle ≤ the contact angle droplet.contact_angle_deg = {g}° \
+                             (the contact angle recedes from γ down to γ_r)"
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A light source. `azimuth_deg` is the paper's azimuth: the scattering angle between the light's
@@ -31,18 +105,71 @@ pub struct Light {
     pub azimuth_deg: f64,
     #[serde(default)]
     pub elevation_deg: f64,
+    /// Side of the picture the light stands on, as the camera sees it: `right` (+u) or `left`.
+    #[serde(default)]
+    pub side: Side,
+}
+
+impl Light {
+    /// Where the light stands, as the rig geometry takes it.
+    pub fn position(&self) -> LightPosition {
+        LightPosition {
+            azimuth_deg: self.azimuth_deg,
+            elevation_deg: self.elevation_deg,
+            side: self.side,
+        }
+    }
 }
 
 fn default_fwhm() -> f64 {
     20.0
 }
 
-/// The camera lens as seen from the droplet.
+/// The camera: its lens as seen from the droplet (for wave-optics images) and its imaging
+/// geometry (for positions on the sensor). The defaults are the paper's Schneider-Kreuznach
+/// Apo-Componon 4.0/60 at f/4 and about 1:1 (a 15 mm pupil at 119.2 mm subtends ±3.6°) on a
+/// Photron Fastcam Mini WX (10 µm pixels), cropped to 1024 × 1024.
 #[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
     /// Half-aperture angle b/l of the lens seen from the droplet, degrees.
     pub half_aperture_deg: f64,
+    /// Lens (entrance pupil) to drop-centre distance, mm.
+    #[serde(default = "default_distance_mm")]
+    pub distance_mm: f64,
+    /// Focal length of the lens, mm (with the distance it fixes image distance and magnification).
+    #[serde(default = "default_focal_length_mm")]
+    pub focal_length_mm: f64,
+    /// Pixel pitch of the sensor, µm.
+    #[serde(default = "default_pixel_pitch_um")]
+    pub pixel_pitch_um: f64,
+    /// Frame size in pixels, [width, height].
+    #[serde(default = "default_frame_px")]
+    pub frame_px: [u32; 2],
+}
+
+fn default_distance_mm() -> f64 {
+    119.2
+}
+fn default_focal_length_mm() -> f64 {
+    60.0
+}
+fn default_pixel_pitch_um() -> f64 {
+    10.0
+}
+fn default_frame_px() -> [u32; 2] {
+    [1024, 1024]
+}
+
+impl Camera {
+    /// The pinhole model of this camera (paper Eq. 17), focused on the drop.
+    pub fn pinhole(&self) -> Result<PinholeCamera> {
+        PinholeCamera::focused(
+            self.distance_mm,
+            self.focal_length_mm,
+            self.pixel_pitch_um * 1e-3,
+        )
+    }
 }
 
 /// What the report sweeps.
@@ -57,6 +184,36 @@ pub struct StudySettings {
     pub pmax: usize,
     /// Relative intensity from which a glare point counts as visible.
     pub visibility_threshold: f64,
+}
+
+/// What a scene asks to be computed. GO glare points are cheap and always computed; the
+/// wave-optics images (Mie + Debye orders through the lens) and the plots only when asked.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Outputs {
+    /// Glare points per order (GO) in the report.
+    #[serde(default = "yes")]
+    pub glare_points: bool,
+    /// Wave-optics glare-point images (Lorenz–Mie and Debye orders, paper Eq. 4).
+    #[serde(default = "yes")]
+    pub images: bool,
+    /// PNG plots beside the report.
+    #[serde(default = "yes")]
+    pub plots: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Outputs {
+            glare_points: true,
+            images: true,
+            plots: true,
+        }
+    }
 }
 
 /// A whole scene.
@@ -75,35 +232,47 @@ pub struct Scene {
     pub backlight: Light,
     pub camera: Camera,
     pub study: StudySettings,
+    /// What to compute (default: everything).
+    #[serde(default)]
+    pub outputs: Outputs,
 }
 
 impl Scene {
-    /// The paper's rig (section 2.2): a 2 mm water drop in air at 20 °C, red 632 nm and green
-    /// 521 nm lateral LEDs, blue 455 nm backlight; lights at the 95° azimuth of the experiments.
+    /// The paper's rig (section 2.2) and sessile drop (section 4.1): a 2 mm water drop in air at
+    /// 20 °C on SiOx (γ = 80°, receding to γ_r = 66°), red 632 nm on the right and green 521 nm
+    /// on the left, both at the experiment's θ = 95°, Φ = 45° (sections 3.3, 4.2), blue 455 nm
+    /// backlight. `glare recommend` / the report's placement section say where they should go.
     pub fn paper_rig() -> Scene {
         Scene {
-            name: "paper rig: 2 mm water drop in air, red/green lateral LEDs, blue backlight"
+            name: "paper rig: 2 mm water drop on a SiOx substrate (γ = 80°, γ_r = 66°), red/green \
+                   lateral LEDs at θ = 95°, Φ = 45°, blue backlight"
                 .into(),
             temperature_c: 20.0,
             droplet: Droplet {
                 diameter_mm: 2.0,
                 medium: "water-iapws".into(),
+                // Paper section 4.1: equilibrium and minimum receding contact angle on SiOx.
+                contact_angle_deg: Some(80.0),
+                receding_contact_angle_deg: Some(66.0),
             },
             surrounding: "air".into(),
+            // Paper sections 3.3 and 4.2: θ = 95°, Φ = 45°, red right, green left.
             lights: vec![
                 Light {
                     name: "red".into(),
                     peak_nm: 632.0,
                     fwhm_nm: 17.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
+                    elevation_deg: 45.0,
+                    side: Side::Right,
                 },
                 Light {
                     name: "green".into(),
                     peak_nm: 521.0,
                     fwhm_nm: 32.0,
                     azimuth_deg: 95.0,
-                    elevation_deg: 0.0,
+                    elevation_deg: 45.0,
+                    side: Side::Left,
                 },
             ],
             backlight: Light {
@@ -112,9 +281,14 @@ impl Scene {
                 fwhm_nm: 20.0,
                 azimuth_deg: 0.0,
                 elevation_deg: 0.0,
+                side: Side::Right,
             },
             camera: Camera {
                 half_aperture_deg: 3.6,
+                distance_mm: default_distance_mm(),
+                focal_length_mm: default_focal_length_mm(),
+                pixel_pitch_um: default_pixel_pitch_um(),
+                frame_px: default_frame_px(),
             },
             study: StudySettings {
                 theta_sweep_deg: vec![95.0, 105.0, 115.0, 125.0, 135.0, 145.0],
@@ -122,6 +296,7 @@ impl Scene {
                 pmax: 10,
                 visibility_threshold: 1e-3,
             },
+            outputs: Outputs::default(),
         }
     }
 
@@ -149,8 +324,11 @@ impl Scene {
 
     /// Checks every field against its documented domain.
     pub fn validate(&self) -> Result<()> {
-        require_positive("droplet.diameter_mm", self.droplet.diameter_mm)?;
-        require_in_range("temperature_c", self.temperature_c, -50.0, 500.0)?;
+        limits::diameter_mm("droplet.diameter_mm", self.droplet.diameter_mm)?;
+        self.droplet.validate_contact_angles()?;
+        limits::temperature_c("temperature_c", self.temperature_c)?;
+        check_model_name(&self.droplet.medium, self.temperature_c)?;
+        check_model_name(&self.surrounding, self.temperature_c)?;
         if self.lights.is_empty() {
             return Err(GlareError::invalid(
                 "lights",
@@ -159,48 +337,37 @@ impl Scene {
             ));
         }
         for (i, light) in self.lights.iter().chain([&self.backlight]).enumerate() {
-            let field = |f: &str| {
-                if i < self.lights.len() {
-                    format!("lights[{i}].{f}")
-                } else {
-                    format!("backlight.{f}")
-                }
+            let prefix = if i < self.lights.len() {
+                format!("lights[{i}]")
+            } else {
+                "backlight".to_string()
             };
-            require_positive(&field("peak_nm"), light.peak_nm)?;
-            require_positive(&field("fwhm_nm"), light.fwhm_nm)?;
-            require_in_range(&field("azimuth_deg"), light.azimuth_deg, 0.0, 180.0)?;
-            require_in_range(&field("elevation_deg"), light.elevation_deg, -90.0, 90.0)?;
+            limits::wavelength_nm(&format!("{prefix}.peak_nm"), light.peak_nm)?;
+            limits::fwhm_nm(&format!("{prefix}.fwhm_nm"), light.fwhm_nm)?;
+            light.position().validate(&prefix)?;
         }
-        let half = self.camera.half_aperture_deg;
-        if !(half.is_finite() && half > 0.0 && half < 90.0) {
+        limits::half_aperture_deg("camera.half_aperture_deg", self.camera.half_aperture_deg)?;
+        self.camera.pinhole()?;
+        let [width, height] = self.camera.frame_px;
+        if !(16..=65536).contains(&width) || !(16..=65536).contains(&height) {
             return Err(GlareError::invalid(
-                "camera.half_aperture_deg",
-                half,
-                "an angle in (0, 90) degrees",
+                "camera.frame_px",
+                format!("[{width}, {height}]"),
+                "a frame of 16…65536 pixels in each direction",
             ));
         }
         for (i, &t) in self.study.theta_sweep_deg.iter().enumerate() {
-            require_in_range(&format!("study.theta_sweep_deg[{i}]"), t, 0.0, 180.0)?;
+            limits::azimuth_deg(&format!("study.theta_sweep_deg[{i}]"), t)?;
         }
         let [start, stop, step] = self.study.map_theta_deg;
-        require_in_range("study.map_theta_deg[0]", start, 0.0, 180.0)?;
-        require_in_range("study.map_theta_deg[1]", stop, start, 180.0)?;
-        require_in_range("study.map_theta_deg[2]", step, 1e-3, 180.0)?;
-        if self.study.pmax > 200 {
-            return Err(GlareError::invalid(
-                "study.pmax",
-                self.study.pmax,
-                "0..=200",
-            ));
-        }
-        let t = self.study.visibility_threshold;
-        if !(t.is_finite() && t > 0.0 && t <= 1.0) {
-            return Err(GlareError::invalid(
-                "study.visibility_threshold",
-                t,
-                "a number in (0, 1]",
-            ));
-        }
+        limits::azimuth_deg("study.map_theta_deg[0]", start)?;
+        crate::error::require_in_range("study.map_theta_deg[1]", stop, start, 180.0)?;
+        crate::error::require_in_range("study.map_theta_deg[2]", step, 1e-3, 180.0)?;
+        limits::go_pmax("study.pmax", self.study.pmax)?;
+        limits::visibility_threshold(
+            "study.visibility_threshold",
+            self.study.visibility_threshold,
+        )?;
         Ok(())
     }
 }
@@ -215,6 +382,38 @@ mod tests {
         scene.validate().unwrap();
         let back = Scene::from_toml(&scene.to_toml(), "default").unwrap();
         assert_eq!(scene, back);
+    }
+
+    #[test]
+    fn older_scene_files_without_side_or_camera_geometry_still_parse() {
+        let mut value: toml::Value = toml::from_str(&Scene::paper_rig().to_toml()).unwrap();
+        let table = value.as_table_mut().unwrap();
+        // The red light stands on the default side (right); green keeps its "left".
+        table["lights"].as_array_mut().unwrap()[0]
+            .as_table_mut()
+            .unwrap()
+            .remove("side");
+        table["backlight"].as_table_mut().unwrap().remove("side");
+        let camera = table["camera"].as_table_mut().unwrap();
+        for key in [
+            "distance_mm",
+            "focal_length_mm",
+            "pixel_pitch_um",
+            "frame_px",
+        ] {
+            camera.remove(key);
+        }
+        let text = toml::to_string(&value).unwrap();
+        assert_eq!(text.matches("side =").count(), 1);
+        let scene = Scene::from_toml(&text, "old.toml").unwrap();
+        assert_eq!(scene, Scene::paper_rig());
+        let camera = scene.camera.pinhole().unwrap();
+        assert!((camera.magnification() - 60.0 / 59.2).abs() < 1e-12);
+        let text = Scene::paper_rig()
+            .to_toml()
+            .replacen("side = \"right\"", "side = \"up\"", 1);
+        let msg = Scene::from_toml(&text, "s.toml").unwrap_err().to_string();
+        assert!(msg.contains("s.toml") && msg.contains("up"), "{msg}");
     }
 
     #[test]
