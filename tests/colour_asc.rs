@@ -241,6 +241,7 @@ fn normalised_columns_inverse_and_single_light_scale() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)] // matrix identities read clearer with indices
 fn more_channels_than_lights_uses_the_stated_least_squares_pseudo_inverse() {
     let raw = vec![
         vec![0.9, 0.1, 0.02],

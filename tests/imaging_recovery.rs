@@ -14,6 +14,7 @@
 //!   are biased upward by the noise on the weak channels (worst: the red and green channels'
 //!   response to the backlight, 3 % and 19 % of its counts); the images are then within
 //!   6σ_i + 1.5·tol·Σ_j l_j (the propagated noise plus the crosstalk left by T̂_ISC − T̂).
+#![allow(clippy::needless_range_loop)] // per-light/per-channel loops index several arrays at once
 
 mod colour_common;
 
@@ -347,7 +348,7 @@ fn kernel_matches_a_scalar_reference_on_odd_sizes_and_extreme_matrices() {
                     "{w}×{h} px {p}"
                 );
             }
-            assert_eq!(out.mask.data[p] == 255, px.iter().any(|&x| x == 65535));
+            assert_eq!(out.mask.data[p] == 255, px.contains(&65535));
         }
         // counts agree up to values within f32 rounding of the thresholds
         for i in 0..3 {
