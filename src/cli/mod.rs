@@ -11,6 +11,7 @@ pub mod crosstalk;
 pub mod crosstalk_metric;
 pub mod debye;
 pub mod dispersion;
+pub mod ellipsoid;
 pub mod image;
 pub mod index;
 pub mod mie;
