@@ -22,7 +22,11 @@ fn deltas(rig: &EllipsoidRig, a: f64, phi: f64) -> (f64, f64, f64) {
     let f = rig
         .forward(shape(a, phi), &ForwardOptions::default())
         .unwrap();
-    let d = |n: &str| f.point(n).unwrap().delta_px;
+    let d = |n: &str| {
+        f.point(n)
+            .unwrap_or_else(|| panic!("A = {a}, φ = {phi}: no {n} point: {:?}", f.rejected))
+            .delta_px
+    };
     (d("red"), d("green"), d("blue"))
 }
 
@@ -145,7 +149,7 @@ fn aspect_one_is_the_sphere_of_the_rig_geometry() {
             go.reflection().unwrap().status,
             glare::rig::DropStatus::OnDrop
         );
-        // The substrate shifts the centre up; the point moves with it, nothing else.
+        // The cap is the same ellipsoid cut by the plane: the point does not move.
         let dz = fs.ellipsoid.center_mm[2] - ff.ellipsoid.center_mm[2];
         assert!((a.surface_point[2] - b.surface_point[2] - dz).abs() < 1e-9);
         assert!(
@@ -720,5 +724,149 @@ fn backlight_p1_obeys_snell_at_both_surfaces() {
         assert!((m * sin(&inside, &n_exit) - sin(&out, &n_exit)).abs() < 1e-10);
         assert!(d1.cross(&n_entry).dot(&inside).abs() < 1e-10);
         assert!(inside.cross(&n_exit).dot(&out).abs() < 1e-10);
+    }
+}
+
+fn two(r: f64, g: f64) -> [Measurement; 2] {
+    [
+        Measurement {
+            light: "red".into(),
+            delta_px: r,
+            height_px: None,
+        },
+        Measurement {
+            light: "green".into(),
+            delta_px: g,
+            height_px: None,
+        },
+    ]
+}
+
+#[test]
+fn the_papers_reflection_angle_and_orientation() {
+    // Paper section 4.2: the p = 0 point is where the interface meets the reflection angle
+    // θ_s = (180° − θ)/2 = 42.5° for θ = 95° (in the horizontal rig, Φ = 0).
+    let mut rig = paper_rig();
+    rig.camera = PinholeCamera::focused(1e8, 60.0, 0.01).unwrap();
+    for l in &mut rig.lights {
+        l.position = LightPosition::new(95.0, 0.0, l.position.side).unwrap();
+    }
+    let f = rig
+        .forward(shape(1.0, 0.0), &ForwardOptions::default())
+        .unwrap();
+    for name in ["red", "green"] {
+        let g = f.point(name).unwrap();
+        assert!((g.incidence_deg - 42.5).abs() < 1e-6, "{}", g.incidence_deg);
+        // The normal's azimuth from the camera axis is θ_s too, in the horizontal plane.
+        let azimuth = g.normal[1].abs().atan2(g.normal[0]).to_degrees();
+        assert!((azimuth - 42.5).abs() < 1e-6 && g.normal[2].abs() < 1e-9);
+    }
+    // At the paper's Φ = 45° the incidence is (180° − Θ)/2 with cos Θ = cos θ cos Φ (43.23°), and
+    // the normal rises to asin(sin Φ / (2 sin(Θ/2))) = 29.0°: the paper's "θ_s = 42.5° in azimuth,
+    // Φ = 45° elevation" names the light's angles, not the normal's.
+    let mut rig = paper_rig();
+    rig.camera = PinholeCamera::focused(1e8, 60.0, 0.01).unwrap();
+    let f = rig
+        .forward(shape(1.0, 0.0), &ForwardOptions::default())
+        .unwrap();
+    let big_theta = (95f64.to_radians().cos() * 45f64.to_radians().cos()).acos();
+    let g = f.point("red").unwrap();
+    assert!((g.incidence_deg - (90.0 - big_theta.to_degrees() / 2.0)).abs() < 1e-6);
+    assert!(
+        (g.incidence_deg - 43.233).abs() < 1e-3,
+        "{}",
+        g.incidence_deg
+    );
+    let elevation = g.normal[2].asin().to_degrees();
+    eprintln!(
+        "incidence {:.4}°, normal elevation {elevation:.4}°",
+        g.incidence_deg
+    );
+    let want = (45f64.to_radians().sin() / (2.0 * (big_theta / 2.0).sin())).asin();
+    assert!((elevation - want.to_degrees()).abs() < 1e-6 && (elevation - 29.03).abs() < 0.01);
+}
+
+#[test]
+fn stiff_inverse_cases() {
+    let rig = paper_rig();
+    let solver = InverseSolver::new(&rig, &["red", "green"], InverseOptions::default()).unwrap();
+    // A near 1: A is still found; φ becomes poorly determined as (A − 1) → 0, and says so.
+    let mut last_sigma = 0.0;
+    for a in [1.1, 1.01, 1.001] {
+        let (r, g, _) = deltas(&rig, a, 40.0);
+        let res = solver.solve(&two(r, g)).unwrap();
+        assert!(
+            res.fits && (res.aspect - a).abs() < 1e-6,
+            "{}",
+            res.statement
+        );
+        assert!(res.uncertainty.rotation_deg > last_sigma);
+        last_sigma = res.uncertainty.rotation_deg;
+    }
+    // σ_φ ∝ 1/(A − 1): at A = 1.001 with 0.5 px φ is not known to within tens of degrees.
+    assert!(last_sigma > 20.0, "{last_sigma}");
+    let (r, g, _) = deltas(&rig, 1.0 + 1e-9, 40.0);
+    let res = solver.solve(&two(r, g)).unwrap();
+    assert!(res.fits && (res.aspect - 1.0).abs() < 1e-6 && !res.rotation_defined);
+    // φ at and near 0°, 90°, 180°: the answer wraps into [0°, 180°) and is exact.
+    for phi in [1e-9, 0.001, 89.999999, 90.0, 90.000001, 179.9999999] {
+        let (r, g, _) = deltas(&rig, 1.3, phi);
+        let res = solver.solve(&two(r, g)).unwrap();
+        let dphi = (res.rotation_deg - phi + 90.0).rem_euclid(180.0) - 90.0;
+        assert!((0.0..180.0).contains(&res.rotation_deg));
+        assert!(
+            res.fits && (res.aspect - 1.3).abs() < 1e-6 && dphi.abs() < 1e-6,
+            "φ = {phi}: {}",
+            res.statement
+        );
+    }
+    // Grazing lights: nearly at the zenith, nearly behind the drop, nearly at the camera.
+    for (theta, elev) in [(95.0, 85.0), (20.0, 10.0), (170.0, 5.0)] {
+        let mut r = paper_rig();
+        for l in &mut r.lights {
+            l.position = LightPosition::new(theta, elev, l.position.side).unwrap();
+        }
+        let solver = InverseSolver::new(&r, &["red", "green"], InverseOptions::default()).unwrap();
+        let (dr, dg, _) = deltas(&r, 1.2, 65.0);
+        let res = solver.solve(&two(dr, dg)).unwrap();
+        let hit = res
+            .solutions
+            .iter()
+            .any(|s| (s.aspect - 1.2).abs() < 1e-5 && (s.rotation_deg - 65.0).abs() < 1e-3);
+        assert!(
+            res.fits && hit,
+            "θ = {theta}, Φ = {elev}: {}",
+            res.statement
+        );
+    }
+    // Sessile drops from the paper's receding angle to a nearly whole one (the p = 0 normals
+    // rise to n_z ≈ 0.49 here, so the points stay on caps with cos γ below that).
+    for gamma in [70.0, 100.0, 175.0] {
+        let mut r = paper_rig();
+        r.contact_angle_deg = Some(gamma);
+        let solver = InverseSolver::new(&r, &["red", "green"], InverseOptions::default()).unwrap();
+        let f = r
+            .forward(shape(1.25, 30.0), &ForwardOptions::default())
+            .unwrap();
+        // The horizontal backlight's p = 1 path runs through the equator, under caps with γ < 90°.
+        assert_eq!(f.point("blue").is_some(), gamma > 90.0, "γ = {gamma}");
+        let d = |n: &str| f.point(n).unwrap().delta_px;
+        let res = solver.solve(&two(d("red"), d("green"))).unwrap();
+        assert!(
+            res.fits && res.solutions.iter().any(|s| (s.aspect - 1.25).abs() < 1e-6),
+            "γ = {gamma}: {}",
+            res.statement
+        );
+    }
+    // A very flat cap (γ = 5°): the lateral glare points are cut away; the forward says so and
+    // the inverse has nothing to fit.
+    let mut r = paper_rig();
+    r.contact_angle_deg = Some(5.0);
+    let f = r
+        .forward(shape(1.25, 30.0), &ForwardOptions::default())
+        .unwrap();
+    for name in ["red", "green"] {
+        let why = f.rejected.iter().find(|x| x.light == name).unwrap();
+        assert_eq!(why.reason, RejectReason::BelowSubstrate, "{why:?}");
     }
 }

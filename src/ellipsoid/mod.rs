@@ -63,7 +63,7 @@ pub use reflect::{
 };
 pub use rig::{
     Backlight, ContourSummary, EllipsoidRig, EllipsoidSummary, ForwardOptions, ForwardResult,
-    GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary,
+    GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary, CONTOUR_POINTS_RANGE,
 };
 pub use study::{
     run_study, study_plots, CurveExtremes, EllipsoidStudy, EllipsoidStudyResult, GridSpec,

@@ -52,6 +52,24 @@ pub struct ForwardOptions {
     pub check_uniqueness: bool,
 }
 
+/// Bounds of [`ForwardOptions::contour_points`].
+pub const CONTOUR_POINTS_RANGE: (usize, usize) = (8, 100_000);
+
+impl ForwardOptions {
+    /// Checks the fields; errors name them.
+    pub fn validate(&self) -> Result<()> {
+        let (lo, hi) = CONTOUR_POINTS_RANGE;
+        if !(lo..=hi).contains(&self.contour_points) {
+            return Err(GlareError::invalid(
+                "contour_points",
+                self.contour_points,
+                format!("{lo} to {hi} points"),
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl Default for ForwardOptions {
     fn default() -> Self {
         ForwardOptions {
@@ -279,6 +297,7 @@ impl EllipsoidRig {
         shape: EllipsoidShape,
         options: &ForwardOptions,
     ) -> Result<ForwardResult> {
+        options.validate()?;
         let drop = self.drop(shape)?;
         let contour = self.contour(&drop)?;
         let mut glare_points = Vec::new();

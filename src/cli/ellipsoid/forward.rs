@@ -29,7 +29,7 @@ pub fn forward(args: ForwardArgs, timer: Timer) -> Result<()> {
         vertical_half_axis_mm: args.rig.vertical_half_axis_mm,
     };
     let options = el::ForwardOptions {
-        contour_points: args.contour_points.clamp(8, 100_000),
+        contour_points: args.contour_points,
         ..Default::default()
     };
     let f = rig.forward(shape, &options)?;
