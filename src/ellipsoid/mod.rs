@@ -29,9 +29,19 @@
 //! Gaussian curvature at the point and the Fresnel-free GO cross-section dσ/dΩ;
 //! [`EllipsoidDrop::contour_polyline_px`] gives the contour as a polyline in sensor pixels.
 //!
+//! # Stable entry points (used by the renderer for synthetic frames)
+//! [`EllipsoidRig::from_scene`] (a scene; sessile when `droplet.contact_angle_deg` is set),
+//! [`EllipsoidRig::drop`] → [`EllipsoidDrop`] (`body()` for points, normals, curvature and
+//! [`Ellipsoid::ray_intersections`]; `on_drop`, `ray_blocked`, `contour_polyline_px`),
+//! [`EllipsoidRig::forward`] → [`ForwardResult`] (its JSON keys are the CLI's contract),
+//! [`InverseSolver::new`] once per rig then [`InverseSolver::solve`] per frame, [`sweep`],
+//! [`run_study`]. Lengths in mm in the rig frame of `crate::geometry` (drop centre at the origin,
+//! camera on +x, z up); sensor positions in pixels from the principal point (u right, v up).
+//!
 //! # Inverse ([`InverseSolver`], [`inverse`])
 //! From measured Δ of two (or more) p = 0 glare points, optionally with their heights, the
-//! least-squares (A, φ) over A ∈ [1, A_max], φ modulo 180°; every distinct solution that fits,
+//! least-squares (A, φ) over A ∈ [1, A_max] (f1 the longer horizontal axis, |f2| the scene's
+//! radius: a drop narrower than that radius along f1 needs a scene with the smaller radius), φ modulo 180°; every distinct solution that fits,
 //! the residual (the test of the ellipsoid assumption when there are more values than unknowns),
 //! and the uncertainty from a pixel error through the Jacobian.
 //!
