@@ -36,13 +36,12 @@
 //! ```
 
 mod interface;
-mod kernel;
 mod riccati;
 mod scaled;
 
 pub use interface::InterfaceCoefficients;
 
-use kernel::{Weight, WeightTable};
+use crate::mie::kernel::{self, Form, Weight, WeightTable};
 
 use crate::error::{GlareError, Result};
 use crate::mie;
@@ -281,6 +280,7 @@ fn weight_table(coefficients: &DebyeCoefficients, components: &[Component]) -> W
         terms,
         components: components.len(),
         weights,
+        form: Form::SumDifference,
     }
 }
 

@@ -41,6 +41,7 @@ mod amplitudes;
 pub mod bench;
 mod coefficients;
 mod efficiencies;
+pub(crate) mod kernel;
 mod riccati;
 
 pub use amplitudes::{amplitude_sums, angular_functions, simd_kernel_name, FLOPS_PER_TERM_ANGLE};
@@ -107,7 +108,7 @@ fn cosine_deg(theta_deg: f64) -> f64 {
 pub fn amplitudes(c: &Coefficients, angles_deg: &[f64]) -> Result<Amplitudes> {
     check_angles(angles_deg)?;
     let mu: Vec<f64> = angles_deg.iter().map(|&t| cosine_deg(t)).collect();
-    let sums = amplitude_sums(c.a(), c.b(), &mu);
+    let sums = amplitudes::amplitude_sums_with_difference(c.a(), c.b(), c.a_minus_b(), &mu);
     let (mut s1, mut s2): (Vec<Complex64>, Vec<Complex64>) = sums.into_iter().unzip();
     // Exact backscatter from a_n − b_n: S1(π) = −S2(π) = Σ (2n+1)/2 (−1)^{n+1} (a_n − b_n)
     // (π_n(−1) = (−1)^{n+1} n(n+1)/2, τ_n(−1) = −π_n(−1)); the general sum would lose the
