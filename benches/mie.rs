@@ -2,7 +2,10 @@
 //! - S1, S2 at 20,000 angles in 80°…150° for x = 9942, m = 1.3317 (coefficients included).
 //! - Q's for 1,000 sizes x ∈ [1, 1000], m = 1.3317 (no angles).
 //!
-//! Peer numbers on this machine (issue 3): miepython-JIT 3.8 s and 0.044 s.
+//! - the amplitude kernel alone on the 20,000 angles (coefficients computed once).
+//!
+//! Peer times are not kept here: `references/bench_peers.py` measures them beside
+//! `glare bench mie` in one run. `GLARE_SIMD=avx2` benches the AVX2 kernel on an AVX-512 CPU.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use glare::mie::{self, TermRule};
@@ -26,6 +29,10 @@ fn bench_angles(c: &mut Criterion) {
             let coeffs = mie::coefficients(9942.0, m, TermRule::default()).unwrap();
             black_box(mie::amplitudes(&coeffs, &angles).unwrap())
         })
+    });
+    let coeffs = mie::coefficients(9942.0, m, TermRule::default()).unwrap();
+    group.bench_function("kernel_20000_angles_x9942", |b| {
+        b.iter(|| black_box(mie::amplitudes(&coeffs, &angles).unwrap()))
     });
     group.bench_function("q_1000_sizes_x1_1000", |b| {
         b.iter(|| {

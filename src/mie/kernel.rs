@@ -10,7 +10,9 @@
 //! 2 cores, the AVX2 version through `GLARE_SIMD=avx2`; see the crate's notes for the numbers):
 //! - one component (Mie): π, π_prev, μ and the four sums of `L` lanes stay in registers, n runs
 //!   outside. 7 arrays of `L/lanes` registers: AVX-512 L = 32 (28 zmm of 32), AVX2 L = 8
-//!   (14 ymm of 16), portable (SSE2) L = 4 (14 xmm of 16): no spills in the hot loop.
+//!   (14 ymm of 16, with the short π chain: t = μπ − π_prev in one FMA), portable (SSE2) L = 4.
+//!   Measured one thread, thread CPU time, 10,109 terms × 9,600 angles, 16 flops per term and
+//!   angle: AVX-512 70 GFLOP/s (of a measured FMA peak ≈ 100), AVX2 37 GFLOP/s (of ≈ 55).
 //! - many components (Debye): angles in blocks of `L`, n in chunks of `CHUNK`, outermost within a
 //!   task of up to `MAX_BLOCKS` blocks: per block, π ± τ of the chunk go to a cache-line-aligned
 //!   stack buffer (the recurrence runs once), then every component sweeps the chunk with its four
@@ -207,7 +209,7 @@ pub const FLOPS_PER_COMPONENT: f64 = 8.0;
 /// S1 ± S2 of one component for one block of `L` cosines, everything in registers.
 /// `out` = `[plus_re; L], [plus_im; L], [minus_re; L], [minus_im; L]`.
 #[inline(always)]
-fn block_one<const L: usize, const FUSED: bool, const DIRECT: bool>(
+fn block_one<const L: usize, const FUSED: bool, const DIRECT: bool, const SHORT: bool>(
     weights: &[Weight],
     steps: &[Step],
     mu: &[f64; L],
@@ -221,9 +223,14 @@ fn block_one<const L: usize, const FUSED: bool, const DIRECT: bool>(
     let mut mim = [0.0f64; L];
     for (wc, step) in weights.iter().zip(steps) {
         for l in 0..L {
-            // Wiscombe's (1979) difference form, as in `angular_functions`.
+            // Wiscombe's (1979) difference form, as in `angular_functions`. SHORT: t = μπ − π_prev
+            // in one FMA (one rounding, not two), so the π chain is FMA → FMA, not mul → sub → FMA.
             let s = mu[l] * pi[l];
-            let t = s - pi_prev[l];
+            let t = if SHORT {
+                madd::<FUSED>(mu[l], pi[l], -pi_prev[l])
+            } else {
+                s - pi_prev[l]
+            };
             let tau = madd::<FUSED>(step.n, t, -pi_prev[l]);
             if DIRECT {
                 // S1 += w_a π + w_b τ, S2 += w_a τ + w_b π (`pr, pim` hold S1, `mr, mim` S2).
@@ -252,7 +259,7 @@ fn block_one<const L: usize, const FUSED: bool, const DIRECT: bool>(
 /// One component over up to `MAX_BLOCKS` blocks of `L` cosines (same `acc` layout as
 /// [`blocks_generic`]).
 #[inline(always)]
-fn blocks_one<const L: usize, const FUSED: bool>(
+fn blocks_one<const L: usize, const FUSED: bool, const SHORT: bool>(
     table: &WeightTable,
     steps: &[Step],
     mu: &[f64],
@@ -262,13 +269,18 @@ fn blocks_one<const L: usize, const FUSED: bool>(
         let mut lanes = [0.0f64; L];
         lanes[..chunk.len()].copy_from_slice(chunk);
         match table.form {
-            Form::Direct => block_one::<L, FUSED, true>(&table.weights, steps, &lanes, out),
-            Form::SumDifference => block_one::<L, FUSED, false>(&table.weights, steps, &lanes, out),
+            Form::Direct => block_one::<L, FUSED, true, SHORT>(&table.weights, steps, &lanes, out),
+            Form::SumDifference => {
+                block_one::<L, FUSED, false, SHORT>(&table.weights, steps, &lanes, out)
+            }
         }
     }
 }
 
-/// Angles per block of the one-component kernel (see the module doc).
+/// Angles per block of the one-component kernel (see the module doc). AVX2 runs the short π
+/// chain: with 8 angles (two ymm per array, the most that fits 16 registers) mul → sub → FMA
+/// left it latency-bound (measured 25.7 against 36.7 GFLOP/s); AVX-512 hides the latency with
+/// 32 angles and keeps the two-rounding form (70 against 64 GFLOP/s).
 const ONE_L512: usize = 32;
 const ONE_L256: usize = 8;
 const ONE_L128: usize = 4;
@@ -298,17 +310,17 @@ fn blocks_portable(table: &WeightTable, steps: &[Step], mu: &[f64], acc: &mut [f
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,fma")]
 unsafe fn one_avx512(table: &WeightTable, steps: &[Step], mu: &[f64], acc: &mut [f64]) {
-    blocks_one::<ONE_L512, true>(table, steps, mu, acc)
+    blocks_one::<ONE_L512, true, false>(table, steps, mu, acc)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn one_avx2(table: &WeightTable, steps: &[Step], mu: &[f64], acc: &mut [f64]) {
-    blocks_one::<ONE_L256, true>(table, steps, mu, acc)
+    blocks_one::<ONE_L256, true, true>(table, steps, mu, acc)
 }
 
 fn one_portable(table: &WeightTable, steps: &[Step], mu: &[f64], acc: &mut [f64]) {
-    blocks_one::<ONE_L128, false>(table, steps, mu, acc)
+    blocks_one::<ONE_L128, false, false>(table, steps, mu, acc)
 }
 
 /// Runs `blocks` over groups of angle blocks in parallel; returns the accumulator slab
