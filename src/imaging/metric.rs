@@ -242,19 +242,6 @@ pub fn crosstalk_figure(metric: &CrosstalkMetric) -> Figure {
             name_color(l, i),
         ));
     }
-    // whole decades, so that the log ticks fall on powers of ten
-    let positive = metric
-        .frames
-        .iter()
-        .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
-        .filter(|v| v.is_finite() && *v > 0.0);
-    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-    if lo <= hi {
-        fig.y_range = Some((
-            10f64.powf(lo.log10().floor()),
-            10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
-        ));
-    }
     mark_clipped(&mut fig, metric);
     fig
 }
@@ -297,6 +284,19 @@ pub fn crosstalk_ratio_figure(metric: &CrosstalkMetric) -> Figure {
         pts(|m| m.residual_crosstalk),
         color,
     ));
+    // whole decades, so that the log ticks fall on powers of ten
+    let positive = metric
+        .frames
+        .iter()
+        .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
+        .filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if lo <= hi {
+        fig.y_range = Some((
+            10f64.powf(lo.log10().floor()),
+            10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
+        ));
+    }
     mark_clipped(&mut fig, metric);
     fig
 }
