@@ -23,7 +23,10 @@ fn matrix_close(a: &[Vec<f64>], b: &Value, tol: f64, what: &str) {
     for (k, row) in a.iter().enumerate() {
         for (i, v) in row.iter().enumerate() {
             let r = b[k][i].as_f64().unwrap();
-            assert!((v - r).abs() <= tol * r.abs().max(1.0), "{what}[{k}][{i}]: {v} vs {r}");
+            assert!(
+                (v - r).abs() <= tol * r.abs().max(1.0),
+                "{what}[{k}][{i}]: {v} vs {r}"
+            );
         }
     }
 }
@@ -69,7 +72,11 @@ fn correction_matches_the_python_reference_frame_by_frame() {
             for (p, &v) in plane.data.iter().enumerate() {
                 let r = want["lights"][i][p].as_i64().unwrap();
                 // f32 arithmetic against f64: a value at a half count may round either way
-                assert!((i64::from(v) - r).abs() <= 1, "{} light {i} px {p}", frame.name);
+                assert!(
+                    (i64::from(v) - r).abs() <= 1,
+                    "{} light {i} px {p}",
+                    frame.name
+                );
                 pixels += 1;
                 exact += usize::from(i64::from(v) == r);
             }
@@ -86,13 +93,22 @@ fn correction_matches_the_python_reference_frame_by_frame() {
             .collect();
         assert_eq!(mask, want_mask, "{} mask", frame.name);
         for i in 0..3 {
-            assert_eq!(out.stats.below_zero[i], want["below_zero"][i].as_u64().unwrap());
-            assert_eq!(out.stats.above_max[i], want["above_max"][i].as_u64().unwrap());
+            assert_eq!(
+                out.stats.below_zero[i],
+                want["below_zero"][i].as_u64().unwrap()
+            );
+            assert_eq!(
+                out.stats.above_max[i],
+                want["above_max"][i].as_u64().unwrap()
+            );
         }
         seen += 1;
     }
     assert_eq!(seen, 6);
-    assert!(exact as f64 >= 0.999 * pixels as f64, "{exact} of {pixels} exact");
+    assert!(
+        exact as f64 >= 0.999 * pixels as f64,
+        "{exact} of {pixels} exact"
+    );
     assert_eq!(
         frames["frame_04"]["mask"].as_array().unwrap().len(),
         3,
@@ -121,7 +137,11 @@ fn snapshot(root: &Path) -> Vec<(PathBuf, Vec<u8>, std::time::SystemTime)> {
     for entry in std::fs::read_dir(root).unwrap() {
         let p = entry.unwrap().path();
         let meta = std::fs::metadata(&p).unwrap();
-        out.push((p.clone(), std::fs::read(&p).unwrap(), meta.modified().unwrap()));
+        out.push((
+            p.clone(),
+            std::fs::read(&p).unwrap(),
+            meta.modified().unwrap(),
+        ));
     }
     out.sort();
     out
