@@ -60,7 +60,9 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         dark: args.dark.clone(),
         channels: args.channels.clone(),
     };
-    let cal = imaging::calibrate(&sets, &options)?;
+    let bar = crate::cli::correct::frame_bar(sets.iter().map(|(_, r)| r.frame_count()).sum());
+    let cal = imaging::calibrate_with_progress(&sets, &options, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     check_condition(&cal.matrix, args.max_condition)?;
     let mut failures = Vec::new();
     for l in &cal.lights {

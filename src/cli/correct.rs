@@ -72,18 +72,7 @@ pub fn run(args: CorrectArgs) -> Result<()> {
         format,
         resume: args.resume,
     };
-    let bar = if std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(recording.frame_count() as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}  {msg}",
-            )
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-        );
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = frame_bar(recording.frame_count());
     let progress = |o: &imaging::FrameOutcome| {
         if let FrameStatus::Failed { .. } = o.status {
             bar.set_message(format!("failed: {}", o.frame.name));
@@ -137,6 +126,19 @@ pub fn run(args: CorrectArgs) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// A frame counter on stderr when it is a terminal (hidden otherwise).
+pub fn frame_bar(frames: usize) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new(frames as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
 }
 
 fn print_summary(report: &imaging::SequenceReport, matrix: &TransferMatrix, elapsed: f64) {

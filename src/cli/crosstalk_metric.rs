@@ -51,7 +51,15 @@ pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
         },
     )?;
     let recording = Recording::open(&args.input)?;
-    let metric = imaging::crosstalk_metric(&recording, &matrix, &corrector, &args.light)?;
+    let bar = crate::cli::correct::frame_bar(recording.frame_count());
+    let metric = imaging::crosstalk_metric_with_progress(
+        &recording,
+        &matrix,
+        &corrector,
+        &args.light,
+        &|| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
     if let Some(path) = &args.plot {
         let format = plot::format_from_path(path)?;
         let figures = [

@@ -183,6 +183,15 @@ pub fn calibrate(
     lights: &[(String, Recording)],
     options: &CalibrationOptions,
 ) -> Result<Calibration> {
+    calibrate_with_progress(lights, options, &|| {})
+}
+
+/// [`calibrate`], calling `progress` once per frame visited (for a progress bar).
+pub fn calibrate_with_progress(
+    lights: &[(String, Recording)],
+    options: &CalibrationOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Calibration> {
     let statistic = options.statistic.validate()?;
     let k = options.channels.len();
     let dark = match options.dark.len() {
@@ -206,6 +215,7 @@ pub fn calibrate(
             options.saturation,
             &dark,
             k,
+            progress,
         )?);
     }
     let raw: Vec<Vec<f64>> = (0..k)
@@ -243,6 +253,7 @@ fn calibrate_light(
     saturation: Option<u16>,
     dark: &[f64],
     k: usize,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<LightCalibration> {
     type Row = (
         usize,
@@ -264,6 +275,7 @@ fn calibrate_light(
             FrameInput::Read(Err(e)) => Err(e.to_string()),
             FrameInput::Skipped => return,
         };
+        progress();
         rows.lock().unwrap_or_else(|p| p.into_inner()).push((
             frame.file_index,
             frame.page,

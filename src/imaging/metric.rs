@@ -62,6 +62,17 @@ pub fn crosstalk_metric(
     corrector: &Corrector,
     light: &str,
 ) -> Result<CrosstalkMetric> {
+    crosstalk_metric_with_progress(recording, matrix, corrector, light, &|| {})
+}
+
+/// [`crosstalk_metric`], calling `progress` once per frame visited (for a progress bar).
+pub fn crosstalk_metric_with_progress(
+    recording: &Recording,
+    matrix: &TransferMatrix,
+    corrector: &Corrector,
+    light: &str,
+    progress: &(dyn Fn() + Sync),
+) -> Result<CrosstalkMetric> {
     let li = matrix.light_index(light)?;
     let kb = (0..matrix.channels().len())
         .max_by(|&a, &b| matrix.normalized()[a][li].total_cmp(&matrix.normalized()[b][li]))
@@ -114,6 +125,7 @@ pub fn crosstalk_metric(
             FrameInput::Read(Err(e)) => Err(e.to_string()),
             FrameInput::Skipped => return,
         };
+        progress();
         rows.lock().unwrap_or_else(|p| p.into_inner()).push((
             frame.file_index,
             frame.page,

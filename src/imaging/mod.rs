@@ -29,8 +29,8 @@ mod recording;
 mod sequence;
 
 pub use calibrate::{
-    calibrate, frame_statistic, Calibration, CalibrationOptions, FrameStatistic, LightCalibration,
-    Statistic,
+    calibrate, calibrate_with_progress, frame_statistic, Calibration, CalibrationOptions,
+    FrameStatistic, LightCalibration, Statistic,
 };
 pub use correct::{Corrected, CorrectionOptions, Corrector, FrameStats, Output, CHUNK};
 pub use frame::{Frame, Plane};
@@ -40,8 +40,8 @@ pub use io::{
     write_tiff_pages, ImageKind, TiffPages,
 };
 pub use metric::{
-    crosstalk_figure, crosstalk_metric, crosstalk_ratio_figure, name_color, CrosstalkMetric,
-    MetricFrame,
+    crosstalk_figure, crosstalk_metric, crosstalk_metric_with_progress, crosstalk_ratio_figure,
+    name_color, CrosstalkMetric, MetricFrame,
 };
 pub use mix::{mix_frame, MixOptions};
 pub use recording::{natural_cmp, page_name, FrameInput, FrameRef, Recording};
