@@ -41,14 +41,16 @@
 //! dθ'/dτ < 2 − 2p; its caustic-like feature is critical-angle scattering, Marston 1979) get a
 //! clear error, as does a bow so close to 0° or 180° that the Legendre asymptotics fail.
 
+mod bows;
 mod error;
 mod function;
 mod rainbow;
 mod rays;
 mod validation;
 
+pub use bows::{airy_bows, AiryBow, AiryBows, AIRY_MODEL};
 pub use error::{AiryErrorEstimate, SAFETY};
 pub use function::{ai0, ai_prime_zero, ai_zero, airy_ai, MAX_ZERO_INDEX, X_BESSEL, X_SERIES};
-pub use rainbow::{AiryAmplitude, AiryBow, AiryMaximum, AiryRainbow, Polarization, X_MAX, X_MIN};
+pub use rainbow::{AiryAmplitude, AiryMaximum, AiryRainbow, Polarization, X_MAX, X_MIN};
 pub use rays::{ray_amplitudes, ray_sum, RayAmplitude};
 pub use validation::{compare_with_debye, DebyeComparison, PolarizationErrors, Z_WINDOWS};

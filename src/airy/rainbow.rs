@@ -355,58 +355,6 @@ impl AiryRainbow {
     }
 }
 
-/// The Airy summary of one bow (what `glare rainbow --airy` prints).
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct AiryBow {
-    pub p: u32,
-    pub m: f64,
-    pub x: f64,
-    /// GO rainbow angle θ_r, degrees.
-    pub rainbow_deg: f64,
-    /// The primary maximum (z = a'_1), degrees, and the Airy shift peak − θ_r (∝ x^{−2/3}).
-    pub peak_deg: f64,
-    pub shift_deg: f64,
-    /// Bow width (a'_1 − a_1)/K and the first dark band (z = a_1), degrees.
-    pub width_deg: f64,
-    pub first_minimum_deg: f64,
-    /// The supernumerary maxima k = 2, 3, … (z = a'_k), degrees.
-    pub supernumeraries_deg: Vec<f64>,
-    /// Airy |S2|² (∥) and |S1|² (⊥) at the primary maximum.
-    pub peak_intensity_par: f64,
-    pub peak_intensity_perp: f64,
-    /// The error estimate there (relative to the peak), per polarization.
-    pub peak_error_par: f64,
-    pub peak_error_perp: f64,
-}
-
-impl AiryRainbow {
-    /// The summary with `supernumeraries` supernumerary maxima (those inside 0…180°).
-    pub fn summary(&self, supernumeraries: usize) -> Result<AiryBow> {
-        let maxima = self.maxima(supernumeraries + 1)?;
-        let peak = maxima[0];
-        let error = self.error_estimate(peak.theta_deg)?;
-        Ok(AiryBow {
-            p: self.p,
-            m: self.m,
-            x: self.x,
-            rainbow_deg: self.rainbow.theta_deg,
-            peak_deg: peak.theta_deg,
-            shift_deg: peak.theta_deg - self.rainbow.theta_deg,
-            width_deg: self.width_deg()?,
-            first_minimum_deg: self.theta_at_z(ai_zero(1)?),
-            supernumeraries_deg: maxima[1..]
-                .iter()
-                .map(|m| m.theta_deg)
-                .filter(|t| *t > 0.0 && *t < 180.0)
-                .collect(),
-            peak_intensity_par: peak.intensity_par,
-            peak_intensity_perp: peak.intensity_perp,
-            peak_error_par: error.parallel,
-            peak_error_perp: error.perpendicular,
-        })
-    }
-}
-
 /// One Airy maximum.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct AiryMaximum {

@@ -29,6 +29,11 @@ pub enum ConvergenceCommand {
         after_help = "Example:\n  glare convergence image --theta 95 --diameter-mm 2 --plot conv-image.png --json"
     )]
     Image(super::convergence_image::ConvergenceImageArgs),
+    /// GO, Airy, one Debye order and Mie around the rainbows: error against run time.
+    #[command(
+        after_help = "Example:\n  glare convergence models --plot plots/convergence-models.png --json"
+    )]
+    Models(super::convergence_models::ConvergenceModelsArgs),
 }
 
 #[derive(Args, Debug)]
@@ -53,6 +58,7 @@ pub fn run(args: ConvergenceArgs) -> Result<()> {
     match args.what {
         ConvergenceCommand::Mie(a) => run_mie(a),
         ConvergenceCommand::Image(a) => super::convergence_image::run(a),
+        ConvergenceCommand::Models(a) => super::convergence_models::run(a),
     }
 }
 

@@ -64,6 +64,13 @@ pub struct OrdersArgs {
     /// .png or .svg file (with --theta).
     #[arg(long)]
     pub plot_uv: Option<PathBuf>,
+    /// Answer in wave optics per order with a model: go, airy (near rainbows), debye, or auto
+    /// (cheapest meeting --tolerance); with --theta, --wavelength and --diameter-mm.
+    #[arg(long)]
+    pub model: Option<String>,
+    /// Relative error tolerance for --model auto.
+    #[arg(long, default_value_t = 1e-2)]
+    pub tolerance: f64,
 }
 
 /// The real relative index for GO and where it came from (`--index`, or λ and the media).
@@ -82,6 +89,9 @@ pub(crate) fn resolve_index(
 }
 
 pub fn run(args: OrdersArgs) -> Result<()> {
+    if args.model.is_some() {
+        return super::orders_model::run(&args);
+    }
     let timer = Timer::start();
     let (m, index_model) = resolve_index(args.index, args.wavelength, &args.medium)?;
     let options = GoOptions {

@@ -1,5 +1,6 @@
 //! `glare rainbow`: rainbow angles of orders p ≥ 2, the p = 1 edge ray, the optimal azimuth
-//! and (for m < 1) the critical angles, from geometrical optics (`glare::go`).
+//! and (for m < 1) the critical angles, from geometrical optics (`glare::go`); `--airy` adds
+//! Airy theory per bow (rainbow_airy.rs).
 
 use crate::cli::common::{self, MediumArgs, Timer};
 use crate::cli::orders::resolve_index;
@@ -24,6 +25,8 @@ pub struct RainbowArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub airy: super::rainbow_airy::AiryArgs,
 }
 
 pub fn run(args: RainbowArgs) -> Result<()> {
@@ -35,12 +38,14 @@ pub fn run(args: RainbowArgs) -> Result<()> {
     let optimal = go::optimal_azimuth_deg(m).ok();
     let critical = go::critical_angle_deg(m)?;
     let critical_scattering = go::critical_scattering_angle_deg(m)?;
+    let airy =
+        super::rainbow_airy::compute(&args.airy, m, args.wavelength, &args.medium, args.pmax)?;
     let model = format!(
         "geometrical optics: rainbow cos²τ = (p² − m²)/(p² − 1), edge ray 2 arccos(1/m), optimal \
          azimuth 2 arccos(m/2); m from {index_model}"
     );
     if args.json {
-        let v = json!({
+        let mut v = json!({
             "m_relative": m,
             "rainbows": rainbows.iter().map(|r| json!({
                 "p": r.p, "theta_deg": r.theta_deg, "w": r.w, "tau_deg": r.tau_deg,
@@ -51,8 +56,11 @@ pub fn run(args: RainbowArgs) -> Result<()> {
             "critical_angle_deg": critical.map_or(Value::Null, Value::from),
             "critical_scattering_angle_deg": critical_scattering.map_or(Value::Null, Value::from),
             "model": model,
-            "elapsed_s": timer.elapsed_s(),
         });
+        if let Some(a) = &airy {
+            super::rainbow_airy::add_json(&mut v, a)?;
+        }
+        v["elapsed_s"] = json!(timer.elapsed_s());
         common::print_json(&v)?;
         return Ok(());
     }
@@ -79,5 +87,8 @@ pub fn run(args: RainbowArgs) -> Result<()> {
         println!("critical angle of incidence: {c:.4}°, critical scattering angle: {cs:.4}°");
     }
     println!("model: {model}");
+    if let Some(a) = &airy {
+        super::rainbow_airy::print_table(a);
+    }
     Ok(())
 }

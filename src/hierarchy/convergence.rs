@@ -5,7 +5,7 @@
 //! supernumeraries). The reference is the Debye term of order p; each model's error is
 //! max over the window of |I_model − I_debye| / max I_debye, for the unpolarized intensity
 //! (|S1|² + |S2|²)/2 and per polarization; its run time is the wall time of evaluating it at
-//! the window's angles (Debye and Mie: coefficients included). The Debye term's own error is
+//! the window's angles (Debye and Mie: coefficients included, one run; GO and Airy: best of 3). The Debye term's own error is
 //! its distance from a run with 5 % + 20 more partial waves. Mie answers the total of all
 //! orders: its "error" is what the other orders add near this bow, i.e. why Mie does not
 //! answer the per-order question.
@@ -49,9 +49,25 @@ pub struct ConvergenceCase {
 /// The whole study.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ModelConvergence {
+    /// The CPU the run times were measured on (/proc/cpuinfo "model name").
+    pub cpu: String,
     pub m: f64,
     pub z_window: (f64, f64),
     pub cases: Vec<ConvergenceCase>,
+}
+
+/// The CPU's "model name" and core count from /proc/cpuinfo ("unknown CPU" elsewhere).
+pub fn cpu_name() -> String {
+    let info = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let name = info
+        .lines()
+        .find(|l| l.starts_with("model name"))
+        .and_then(|l| l.split(':').nth(1))
+        .map(|s| s.trim().to_string());
+    let cores = info.lines().filter(|l| l.starts_with("processor")).count();
+    name.map_or("unknown CPU".into(), |n| {
+        format!("{n}, {cores} logical cores")
+    })
 }
 
 /// Max over the window of |a − ref| / max ref.
@@ -103,6 +119,25 @@ pub fn model_convergence(
     z_window: (f64, f64),
     points: usize,
 ) -> Result<ModelConvergence> {
+    model_convergence_with(m, xs, orders, z_window, points, &mut |_, _| {})
+}
+
+/// [`model_convergence`], calling `progress(done, total)` after each (p, x) case.
+pub fn model_convergence_with(
+    m: f64,
+    xs: &[f64],
+    orders: &[u32],
+    z_window: (f64, f64),
+    points: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<ModelConvergence> {
+    if !(z_window.0.is_finite() && z_window.1.is_finite() && z_window.0 < z_window.1) {
+        return Err(GlareError::invalid(
+            "z_window",
+            format!("{:?}", z_window),
+            "LO < HI, finite (Airy units around the bow)",
+        ));
+    }
     if xs.is_empty() || orders.is_empty() {
         return Err(GlareError::invalid(
             "xs/orders",
@@ -150,19 +185,25 @@ pub fn model_convergence(
             let total = mie::amplitudes(&mie_coefficients, &thetas)?;
             let mie_seconds = mie_setup + start.elapsed().as_secs_f64();
 
-            let start = Instant::now();
-            let go: Vec<(Complex64, Complex64)> = thetas
-                .iter()
-                .map(|&t| ray_sum(p, m, x, t))
-                .collect::<Result<_>>()?;
-            let go_seconds = start.elapsed().as_secs_f64();
-
-            let start = Instant::now();
-            let airy_values = thetas
-                .iter()
-                .map(|&t| airy.amplitude(t))
-                .collect::<Result<Vec<_>>>()?;
-            let airy_seconds = start.elapsed().as_secs_f64();
+            // GO and Airy take microseconds: best of 3 (the first call also warms the caches).
+            let mut go = Vec::new();
+            let mut go_seconds = f64::INFINITY;
+            let mut airy_values = Vec::new();
+            let mut airy_seconds = f64::INFINITY;
+            for _ in 0..3 {
+                let start = Instant::now();
+                go = thetas
+                    .iter()
+                    .map(|&t| ray_sum(p, m, x, t))
+                    .collect::<Result<Vec<_>>>()?;
+                go_seconds = go_seconds.min(start.elapsed().as_secs_f64());
+                let start = Instant::now();
+                airy_values = thetas
+                    .iter()
+                    .map(|&t| airy.amplitude(t))
+                    .collect::<Result<Vec<_>>>()?;
+                airy_seconds = airy_seconds.min(start.elapsed().as_secs_f64());
+            }
 
             // The hierarchy's estimates over the window (max over angles).
             let mut estimated = std::collections::BTreeMap::<Model, Option<f64>>::new();
@@ -250,15 +291,22 @@ pub fn model_convergence(
                 debye_terms: debye.terms(),
                 models,
             });
+            progress(cases.len(), xs.len() * orders.len());
         }
     }
-    Ok(ModelConvergence { m, z_window, cases })
+    Ok(ModelConvergence {
+        cpu: cpu_name(),
+        m,
+        z_window,
+        cases,
+    })
 }
 
 /// One panel per order: error (unpolarized, relative to the Debye peak) against run time, one
 /// line per model through its x values (marker size grows with x).
 pub fn convergence_figures(study: &ModelConvergence) -> Vec<Figure> {
     let mut orders: Vec<u32> = study.cases.iter().map(|c| c.p).collect();
+    orders.sort_unstable();
     orders.dedup();
     let names = ["go", "airy", "airy_corrected", "debye", "mie"];
     let labels = [
@@ -291,7 +339,7 @@ pub fn convergence_figures(study: &ModelConvergence) -> Vec<Figure> {
                     study.m,
                     xs.join(", ")
                 ),
-                "run time [s]",
+                "run time [s] (GO off the top: it diverges at the bow)",
                 "max |I − I_Debye| / peak over the bow",
             );
             fig.log_x = true;

@@ -22,9 +22,10 @@ mod convergence;
 mod orders;
 
 pub use convergence::{
-    convergence_figures, model_convergence, ConvergenceCase, ModelConvergence, ModelPoint,
+    convergence_figures, model_convergence, model_convergence_with, ConvergenceCase,
+    ModelConvergence, ModelPoint,
 };
-pub use orders::{orders_at, OrderIntensity, Selection};
+pub use orders::{answer, orders_at, OrderIntensity, OrdersAnswer, Selection};
 
 use crate::airy::AiryRainbow;
 use crate::error::{require_in_range, GlareError, Result};
@@ -104,6 +105,11 @@ impl CostModel {
     }
 }
 
+/// GO error beyond a bow's reach, relative to the GO intensity: BOW_TAIL |z|^{−3/2} (the
+/// 1/ζ of DLMF 9.7.9 and the quartic phase Airy leaves out; measured 2.3e-3 at z ≈ −40,
+/// x = 1e5, water p = 2).
+const BOW_TAIL: f64 = 1.5;
+
 /// θ within this many Airy units |z| of a rainbow of order p counts as "near its bow".
 pub const BOW_REACH_Z: f64 = 40.0;
 
@@ -165,7 +171,7 @@ pub struct ModelChoice {
 
 /// Measured error of the GO ray sum of one order against its Debye term, away from rainbows,
 /// the axis and grazing edges, as max(|ΔI∥|, |ΔI⊥|) over the order's unpolarized GO intensity
-/// at θ: the model 2/x^{1/2} + 0.5/(x sin θ), plus for p = 0 the forward diffraction that the
+/// at θ: the model 0.2/x^{1/2} + 0.5/(x sin θ), plus for p = 0 the forward diffraction that the
 /// Debye p = 0 term carries, x^{−1/2} θ^{−3/2} (Fraunhofer amplitude x² J₁(xθ)/(xθ) against
 /// the reflected x√R/2). Bounds the measured error at m = 1.3317, 1.5, x = 1e3…1e5,
 /// θ = 5…175° (tests/hierarchy.rs).
@@ -179,7 +185,7 @@ pub fn go_error_away_from_bows(x: f64, theta_deg: f64, p: u32) -> f64 {
     };
     far + forward
 }
-const GO_FAR_A: f64 = 2.0;
+const GO_FAR_A: f64 = 0.2;
 const GO_FAR_B: f64 = 0.5;
 
 /// The grazing edge of order p ≥ 1 (degrees): the scattering angle of its ray at τ → 0 (m > 1)
@@ -204,7 +210,7 @@ fn edge_error(s: f64) -> Option<f64> {
 pub const EDGE_S_MIN: f64 = 2.0;
 
 /// Degrees around 0°/180° inside which GO has no error estimate (axial focus, glory):
-/// 3 x^{−1/3} radians.
+/// 3 x^{−1/3} radians; beyond it the GO estimate adds the edge term of the distance to the axis.
 fn go_exclusion_deg(x: f64) -> f64 {
     (3.0 * x.powf(-1.0 / 3.0)).to_degrees()
 }
@@ -240,7 +246,9 @@ pub fn estimates(
         Some(e) => edge_error((theta_deg - e).abs().to_radians() * sphere.x.cbrt()).ok_or(e),
         None => Ok(0.0),
     };
-    let edge_term = edge.unwrap_or(0.0);
+    // Glory and forward focus decay away from the axis like the edge's surface waves.
+    let axis_s = theta_deg.min(180.0 - theta_deg).to_radians() * sphere.x.cbrt();
+    let edge_term = edge.unwrap_or(0.0) + edge_error(axis_s).unwrap_or(0.0);
 
     let (go_error, go_note) = if near_axis {
         (
@@ -277,8 +285,11 @@ pub fn estimates(
             ),
         )
     } else {
+        // Beyond the bow's reach its tail still shows in the ray sum: 1.5 |z|^{−3/2}.
+        let tail = AiryRainbow::new(p, sphere.m, sphere.x)
+            .map_or(0.0, |a| BOW_TAIL * a.z(theta_deg).abs().powf(-1.5));
         (
-            Some(go_error_away_from_bows(sphere.x, theta_deg, p) + edge_term),
+            Some(go_error_away_from_bows(sphere.x, theta_deg, p) + edge_term + tail),
             "away from rainbows: measured GO error model (hierarchy::go_error_away_from_bows)"
                 .into(),
         )

@@ -9,6 +9,7 @@ use num_complex::Complex64;
 
 /// How each order's model is picked.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Selection {
     /// The same model for every order (Airy falls back to GO for orders without a bow in reach).
     Fixed(Model),
@@ -185,4 +186,69 @@ fn unreachable_mie() -> Result<(Complex64, Complex64)> {
         "mie",
         "a per-order model (go, airy, debye)",
     ))
+}
+
+impl Selection {
+    /// `go`, `airy`, `debye` (fixed) or `auto` (cheapest model meeting `tolerance`).
+    pub fn parse(text: &str, tolerance: f64) -> Result<Selection> {
+        if text == "auto" {
+            return Ok(Selection::Auto { tolerance });
+        }
+        match Model::parse(text) {
+            Ok(Model::Mie) | Err(_) => Err(GlareError::invalid(
+                "model",
+                text,
+                "one of go, airy, debye, auto (Mie gives all orders together, not one)",
+            )),
+            Ok(m) => Ok(Selection::Fixed(m)),
+        }
+    }
+}
+
+/// "Which orders appear at θ, how bright, by which model": the typed answer of
+/// `glare orders --model`.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct OrdersAnswer {
+    pub theta_deg: f64,
+    pub x: f64,
+    pub m_relative: f64,
+    pub selection: Selection,
+    pub threshold: f64,
+    pub orders: Vec<OrderIntensity>,
+    pub model: String,
+}
+
+/// [`orders_at`] with its model line.
+pub fn answer(
+    sphere: Sphere,
+    theta_deg: f64,
+    pmax: u32,
+    selection: Selection,
+    threshold: f64,
+) -> Result<OrdersAnswer> {
+    let orders = orders_at(sphere, theta_deg, pmax, selection, threshold)?;
+    let how = match selection {
+        Selection::Fixed(Model::Go) => "GO ray sums (airy::ray_sum)".to_string(),
+        Selection::Fixed(Model::Airy) => format!(
+            "Airy theory for orders with a bow within {BOW_REACH_Z} Airy units, GO ray sums \
+             for the others"
+        ),
+        Selection::Fixed(_) => "the Debye term of each order (debye::amplitudes)".to_string(),
+        Selection::Auto { tolerance } => format!(
+            "per order the cheapest of GO, Airy, Debye order whose error estimate meets \
+             {tolerance:e} (hierarchy::choose)"
+        ),
+    };
+    Ok(OrdersAnswer {
+        theta_deg,
+        x: sphere.x,
+        m_relative: sphere.m,
+        selection,
+        threshold,
+        orders,
+        model: format!(
+            "{how}; intensity |S_p|²/x² per polarization, error relative to the order's bow \
+             peak near a rainbow, else to its GO intensity; orders 0..=pmax reaching θ"
+        ),
+    })
 }

@@ -1,0 +1,88 @@
+//! `glare orders --model go|airy|debye|auto`: which orders appear at θ and how bright, by a
+//! chosen model or the cheapest meeting a tolerance (glare::hierarchy::answer).
+
+use super::common::{print_json, Timer};
+use super::orders::{resolve_index, OrdersArgs};
+use anyhow::{bail, Result};
+use glare::hierarchy::{answer, Selection, Sphere};
+use glare::{report, GlareError};
+use serde_json::json;
+
+pub fn run(args: &OrdersArgs) -> Result<()> {
+    let timer = Timer::start();
+    let text = args.model.as_deref().unwrap_or("auto");
+    let selection = Selection::parse(text, args.tolerance)?;
+    let refuse = |flag: &str, why: &str| -> Result<()> {
+        bail!(GlareError::invalid(
+            "model",
+            text,
+            format!("--model {why}, not with {flag}")
+        ))
+    };
+    if args.theta_range.is_some() {
+        refuse("--theta-range", "answers one --theta DEG")?;
+    }
+    if args.wave || args.plot.is_some() || args.plot_uv.is_some() {
+        refuse("--wave/--plot/--plot-uv", "prints a table or JSON")?;
+    }
+    let Some(theta) = args.theta else {
+        bail!(GlareError::invalid(
+            "theta",
+            "(missing)",
+            "--model with --theta DEG"
+        ));
+    };
+    let Some(wavelength) = args.wavelength else {
+        bail!(GlareError::invalid(
+            "wavelength",
+            "(missing)",
+            "--model with --wavelength NM (the size parameter needs λ)"
+        ));
+    };
+    let (m, index_model) = resolve_index(args.index, args.wavelength, &args.medium)?;
+    let n_surrounding = args.medium.relative_index(wavelength)?.n_surrounding.re;
+    let x = glare::units::size_parameter(args.diameter_mm, wavelength, n_surrounding)?;
+    let result = answer(
+        Sphere::new(x, m)?,
+        theta,
+        args.pmax,
+        selection,
+        args.threshold,
+    )?;
+    let model = format!("{}; m from {index_model}", result.model);
+    if args.json {
+        report::require_finite(&result.orders, "orders")?;
+        let mut v = serde_json::to_value(&result)?;
+        v["model"] = json!(model);
+        v["elapsed_s"] = json!(timer.elapsed_s());
+        return print_json(&v);
+    }
+    println!("θ = {theta}°, x = {x:.1}, m = {m:.6}, --model {text}");
+    println!(
+        "{:>3} {:>6} {:>11} {:>11} {:>9} {:>8} {:>9}  GO w",
+        "p", "model", "I∥ /x²", "I⊥ /x²", "relative", "visible", "error"
+    );
+    for o in &result.orders {
+        let error = o
+            .error_estimate
+            .map_or("-".to_string(), |e| format!("{e:.1e}"));
+        let w: Vec<String> = o.go_w.iter().map(|w| format!("{w:+.4}")).collect();
+        let bow = o
+            .rainbow_deg
+            .map_or(String::new(), |r| format!("  (bow at {r:.3}°)"));
+        println!(
+            "{:>3} {:>6} {:>11.4e} {:>11.4e} {:>9.2e} {:>8} {:>9}  {}{}",
+            o.p,
+            o.model.name(),
+            o.intensity_par,
+            o.intensity_perp,
+            o.relative_intensity,
+            if o.visible { "yes" } else { "no" },
+            error,
+            w.join(" "),
+            bow
+        );
+    }
+    println!("model: {model}");
+    Ok(())
+}
