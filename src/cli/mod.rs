@@ -7,6 +7,7 @@ pub mod convergence;
 pub mod convergence_image;
 pub mod convergence_models;
 pub mod debye;
+pub mod ellipsoid;
 pub mod image;
 pub mod index;
 pub mod mie;
