@@ -24,6 +24,7 @@ pub mod geometry;
 pub mod glare;
 pub mod go;
 pub mod hierarchy;
+pub mod imaging;
 pub mod medium;
 pub mod mie;
 pub mod plot;
