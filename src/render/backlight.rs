@@ -1,0 +1,232 @@
+//! The backlight channel: the shadowgraph of a collimated backlight (paper section 2.2) with
+//! the drop's p = 1 transmitted spot.
+//!
+//! - **Silhouette.** A collimated beam along +x casts the drop's orthographic shadow; the lens
+//!   images the focus plane x = 0, so the contour is the orthographic silhouette ellipse
+//!   ([`DropBody::silhouette`]; for a drop at 119 mm it differs from the pinhole silhouette by
+//!   (a/l)² ≈ 7e-5 of the radius). Its edge is the coherent image of an opaque edge
+//!   ([`coherent_edge`], the backlight's partial coherence σ ≈ 0.1 neglected), evaluated at the
+//!   signed distance to the ellipse on 6 × 6 samples per pixel near the edge.
+//! - **p = 1 spot.** Rays of the backlight (propagation +x, spread uniformly over the source's
+//!   angular radius) are traced through the drop: refraction in, one chord, refraction out (Snell,
+//!   unpolarised Fresnel transmittances in and out, total internal reflection dropped). A ray
+//!   that passes through the lens pupil reaches the pixel where its line crosses the focus
+//!   plane. Entry points on a regular 8 × 8-per-pixel grid carry equal flux, splatted bilinearly:
+//!   the spot's irradiance relative to the background, its position and its aperture-cut edge.
+
+use super::body::DropBody;
+use super::optics::coherent_edge;
+use super::Raster;
+use crate::geometry::Vec3;
+use crate::go;
+use crate::units::rad_to_deg;
+use rayon::prelude::*;
+
+/// What the backlight image needs.
+#[derive(Debug, Clone, Copy)]
+pub struct BacklightSetup {
+    /// Relative index of the drop at the backlight's wavelength.
+    pub m: f64,
+    /// Vacuum wavelength, mm (for the edge's diffraction).
+    pub lambda_mm: f64,
+    /// Numerical aperture of the lens seen from the drop, sin(half-aperture).
+    pub na: f64,
+    /// Lens (pupil) distance from the drop centre, mm.
+    pub pupil_distance_mm: f64,
+    /// Pupil radius, mm.
+    pub pupil_radius_mm: f64,
+    /// Angular radius of the collimated source, radians.
+    pub divergence_rad: f64,
+}
+
+/// The p = 1 spot: the splatted irradiance and its flux-weighted centre.
+#[derive(Debug, Clone)]
+pub struct TransmittedSpot {
+    /// Flux-weighted centre in sensor pixels (u, v), `None` if no ray reaches the lens.
+    pub centre_px: Option<[f64; 2]>,
+    /// Flux through the lens relative to the background flux per pixel (in pixels of background).
+    pub flux_px: f64,
+}
+
+/// Renders the backlight's light transport (1 = clear background) into `plane` (row-major).
+pub fn render_backlight(
+    body: &DropBody,
+    setup: &BacklightSetup,
+    raster: &Raster,
+    plane: &mut [f32],
+) -> TransmittedSpot {
+    let s = body.silhouette();
+    let mm_per_px = 1.0 / raster.px_per_mm;
+    let band = 3.0 * mm_per_px;
+    let width = raster.width as usize;
+    // silhouette (coherent edge) row by row
+    plane
+        .par_chunks_mut(width)
+        .enumerate()
+        .for_each(|(row, line)| {
+            for (col, value) in line.iter_mut().enumerate() {
+                let (u, v) = raster.centre_uv(col, row);
+                let (y, z) = (u * mm_per_px, v * mm_per_px);
+                let d = signed_distance(&s, y, z);
+                *value = if d > band {
+                    1.0
+                } else if d < -band {
+                    0.0
+                } else {
+                    let n = 6;
+                    let mut sum = 0.0;
+                    for i in 0..n {
+                        for j in 0..n {
+                            let dy = ((i as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
+                            let dz = ((j as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
+                            let d = signed_distance(&s, y + dy, z + dz);
+                            sum += coherent_edge(d, setup.na, setup.lambda_mm);
+                        }
+                    }
+                    (sum / (n * n) as f64) as f32
+                };
+            }
+        });
+    splat_transmitted(body, setup, raster, plane)
+}
+
+/// Signed distance (mm, > 0 outside) from (y, z) to the ellipse `pᵀSp = 1`, to first order in
+/// the level set g = √(pᵀSp): exact for a circle, O(d²/R) otherwise.
+fn signed_distance(s: &nalgebra::Matrix2<f64>, y: f64, z: f64) -> f64 {
+    let p = nalgebra::Vector2::new(y, z);
+    let sp = s * p;
+    let g2 = p.dot(&sp);
+    if g2 <= 0.0 {
+        return -1.0 / s[(0, 0)].sqrt();
+    }
+    let g = g2.sqrt();
+    let grad = sp.norm() / g;
+    (g - 1.0) / grad
+}
+
+/// Refraction of unit `d` at unit normal `n` (pointing against d's side of incidence is not
+/// assumed) from index ratio `eta` = n_from/n_to; `None` under total internal reflection.
+fn refract(d: &Vec3, n: &Vec3, eta: f64) -> Option<Vec3> {
+    let mut n = *n;
+    let mut cos_i = -d.dot(&n);
+    if cos_i < 0.0 {
+        n = -n;
+        cos_i = -cos_i;
+    }
+    let sin2_t = eta * eta * (1.0 - cos_i * cos_i);
+    if sin2_t > 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    Some((d * eta + n * (eta * cos_i - cos_t)).normalize())
+}
+
+/// Unpolarised Fresnel transmittance for light from outside at incidence `cos_i` (from the
+/// normal) into relative index m (go::fresnel takes the grazing angle τ = 90° − i).
+fn transmittance(m: f64, cos_i: f64) -> f64 {
+    let tau_deg = 90.0 - rad_to_deg(cos_i.clamp(0.0, 1.0).acos());
+    match go::fresnel(m, tau_deg.max(1e-9)) {
+        Ok(f) => 0.5 * (f.transmittance_par + f.transmittance_perp),
+        Err(_) => 0.0,
+    }
+}
+
+fn splat_transmitted(
+    body: &DropBody,
+    setup: &BacklightSetup,
+    raster: &Raster,
+    plane: &mut [f32],
+) -> TransmittedSpot {
+    let mm_per_px = 1.0 / raster.px_per_mm;
+    let s = body.silhouette();
+    // bounding box of the silhouette (ellipse half-extents √(S⁻¹)_ii)
+    let inv = s.try_inverse().unwrap_or_else(nalgebra::Matrix2::identity);
+    let (hy, hz) = (inv[(0, 0)].sqrt(), inv[(1, 1)].sqrt());
+    let trace = |y: f64, z: f64, k: usize| -> Option<([f64; 2], f64)> {
+        // incoming direction spread over the source disc (golden-angle spiral in ray index)
+        let frac = ((k as f64 * 0.618_033_988_749_895) % 1.0 + 0.5 / 64.0).min(1.0);
+        let rho = setup.divergence_rad * frac.sqrt();
+        let ang = k as f64 * 2.399_963_229_728_653;
+        let d = Vec3::new(1.0, rho * ang.cos(), rho * ang.sin()).normalize();
+        let origin = Vec3::new(0.0, y, z) - d * (10.0 * body.radius_mm);
+        let (t0, _) = body.intersect(&origin, &d)?;
+        let entry = origin + d * t0;
+        let n_in = body.normal(&entry);
+        let t_in = transmittance(setup.m, -d.dot(&n_in));
+        let inside = refract(&d, &n_in, 1.0 / setup.m)?;
+        let (_, t1) = body.intersect(&entry, &inside)?;
+        let exit = entry + inside * t1;
+        let n_out = body.normal(&exit);
+        let out = refract(&inside, &n_out, setup.m)?;
+        let cos_out = out.dot(&n_out);
+        let t_out = transmittance(setup.m, cos_out);
+        if out.x <= 0.0 {
+            return None;
+        }
+        // through the pupil?
+        let at_pupil = exit + out * ((setup.pupil_distance_mm - exit.x) / out.x);
+        if at_pupil.y.hypot(at_pupil.z) > setup.pupil_radius_mm {
+            return None;
+        }
+        // where the ray's line crosses the focus plane x = 0
+        let p = exit - out * (exit.x / out.x);
+        Some(([p.y * raster.px_per_mm, p.z * raster.px_per_mm], t_in * t_out))
+    };
+    // coarse pass: which entry region sends light into the pupil
+    let coarse = 1.0 * mm_per_px;
+    let (ny, nz) = ((2.0 * hy / coarse).ceil() as i64, (2.0 * hz / coarse).ceil() as i64);
+    let hits: Vec<(f64, f64)> = (0..nz)
+        .into_par_iter()
+        .flat_map_iter(|j| {
+            let z = -hz + (j as f64 + 0.5) * coarse;
+            (0..ny).filter_map(move |i| {
+                let y = -hy + (i as f64 + 0.5) * coarse;
+                trace(y, z, (j * ny + i) as usize).map(|_| (y, z))
+            })
+        })
+        .collect();
+    if hits.is_empty() {
+        return TransmittedSpot {
+            centre_px: None,
+            flux_px: 0.0,
+        };
+    }
+    let margin = 3.0 * coarse;
+    let (y0, y1, z0, z1) = hits.iter().fold(
+        (f64::MAX, f64::MIN, f64::MAX, f64::MIN),
+        |(a, b, c, d), &(y, z)| (a.min(y), b.max(y), c.min(z), d.max(z)),
+    );
+    let (y0, y1) = ((y0 - margin).max(-hy), (y1 + margin).min(hy));
+    let (z0, z1) = ((z0 - margin).max(-hz), (z1 + margin).min(hz));
+    // fine pass: 8 × 8 rays per pixel of entry area, each carrying 1/64 of a background pixel
+    let fine = mm_per_px / 8.0;
+    let weight = 1.0 / 64.0;
+    let (ny, nz) = (((y1 - y0) / fine).ceil() as i64, ((z1 - z0) / fine).ceil() as i64);
+    let deposits: Vec<([f64; 2], f64)> = (0..nz)
+        .into_par_iter()
+        .flat_map_iter(|j| {
+            let z = z0 + (j as f64 + 0.5) * fine;
+            (0..ny).filter_map(move |i| {
+                let y = y0 + (i as f64 + 0.5) * fine;
+                trace(y, z, (j * ny + i) as usize).map(|(p, t)| (p, t * weight))
+            })
+        })
+        .collect();
+    let (mut su, mut sv, mut flux) = (0.0, 0.0, 0.0);
+    for &(p, w) in &deposits {
+        su += p[0] * w;
+        sv += p[1] * w;
+        flux += w;
+        raster.splat(plane, p, w);
+    }
+    TransmittedSpot {
+        centre_px: (flux > 0.0).then(|| [su / flux, sv / flux]),
+        flux_px: flux,
+    }
+}
+
+/// The p = 1 spot radius of a sphere in GO for a thin pupil cut: rays deviated by less than the
+/// half-aperture β leave within w < β / (2(1 − 1/m)) (paraxial; used by tests).
+pub fn paraxial_spot_radius(m: f64, half_aperture_rad: f64) -> f64 {
+    half_aperture_rad / (2.0 * (1.0 - 1.0 / m))
+}
