@@ -19,6 +19,7 @@ pub mod go;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod render;
 pub mod report;
 pub mod scene;
 pub mod spectrum;

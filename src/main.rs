@@ -58,6 +58,11 @@ enum Command {
     /// Error against number of terms / run time.
     #[command(after_help = "Example:\n  glare convergence mie --x 1000 --m 1.33 --plot conv.png")]
     Convergence(cli::convergence::ConvergenceArgs),
+    /// Synthetic RGB frames of the rig as its camera records them, with a truth file per frame.
+    #[command(
+        after_help = "Examples:\n  glare render --out frames\n  glare render --out seq --frames 12 --aspect 1.25 --rotation-deg 0:165 --elevation-deg 45 --azimuth-deg 95"
+    )]
+    Render(cli::render::RenderArgs),
     /// Speed benchmarks (best of 3) for peer-timing scripts.
     #[command(after_help = "Example:\n  glare bench mie --json")]
     Bench(cli::bench::BenchArgs),
@@ -81,6 +86,7 @@ fn main() {
         Command::Debye(args) => cli::debye::run(args),
         Command::Image(args) => cli::image::run(args),
         Command::Bench(args) => cli::bench::run(args),
+        Command::Render(args) => cli::render::run(args),
         Command::Study(args) => cli::study::run(args),
     };
     if let Err(err) = result {

@@ -11,5 +11,6 @@ pub mod index;
 pub mod mie;
 pub mod orders;
 pub mod rainbow;
+pub mod render;
 pub mod run;
 pub mod study;

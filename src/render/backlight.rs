@@ -143,11 +143,14 @@ fn splat_transmitted(
     let inv = s.try_inverse().unwrap_or_else(nalgebra::Matrix2::identity);
     let (hy, hz) = (inv[(0, 0)].sqrt(), inv[(1, 1)].sqrt());
     let trace = |y: f64, z: f64, k: usize| -> Option<([f64; 2], f64)> {
-        // incoming direction spread over the source disc (golden-angle spiral in ray index)
-        let frac = ((k as f64 * 0.618_033_988_749_895) % 1.0 + 0.5 / 64.0).min(1.0);
-        let rho = setup.divergence_rad * frac.sqrt();
-        let ang = k as f64 * 2.399_963_229_728_653;
-        let d = Vec3::new(1.0, rho * ang.cos(), rho * ang.sin()).normalize();
+        // incoming direction spread over the source disc: a 4 × 4 stratified pattern cycled
+        // over the entry grid, symmetric in ±y and ±z (no bias of the spot's centre)
+        let (i, j) = (k % 4, (k / 4) % 4);
+        let (sy, sz) = ((i as f64 - 1.5) / 2.0, (j as f64 - 1.5) / 2.0);
+        let r = sy.hypot(sz).max(1e-12);
+        // square [-0.75, 0.75]² onto the disc along rays from the centre (radius ∝ max norm)
+        let scale = setup.divergence_rad * sy.abs().max(sz.abs()) / 0.75 / r;
+        let d = Vec3::new(1.0, sy * scale, sz * scale).normalize();
         let origin = Vec3::new(0.0, y, z) - d * (10.0 * body.radius_mm);
         let (t0, _) = body.intersect(&origin, &d)?;
         let entry = origin + d * t0;
@@ -181,7 +184,7 @@ fn splat_transmitted(
             let z = -hz + (j as f64 + 0.5) * coarse;
             (0..ny).filter_map(move |i| {
                 let y = -hy + (i as f64 + 0.5) * coarse;
-                trace(y, z, (j * ny + i) as usize).map(|_| (y, z))
+                trace(y, z, (i as usize % 4) + 4 * (j as usize % 4)).map(|_| (y, z))
             })
         })
         .collect();
@@ -208,7 +211,7 @@ fn splat_transmitted(
             let z = z0 + (j as f64 + 0.5) * fine;
             (0..ny).filter_map(move |i| {
                 let y = y0 + (i as f64 + 0.5) * fine;
-                trace(y, z, (j * ny + i) as usize).map(|(p, t)| (p, t * weight))
+                trace(y, z, (i as usize % 4) + 4 * (j as usize % 4)).map(|(p, t)| (p, t * weight))
             })
         })
         .collect();

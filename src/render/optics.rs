@@ -133,9 +133,9 @@ impl CrossProfile {
         let h_count = 48usize;
         let h_step = (h_max.max(1e-9)) / (h_count - 1) as f64;
         let reach = h_max + lsf.reach();
-        let t_step = lsf.step * 0.5;
+        let t_step = lsf.step;
         let t_count = (reach / t_step).ceil() as usize + 2;
-        let nodes = 64usize;
+        let nodes = 32usize;
         let mut table = vec![0.0; h_count * t_count];
         for ih in 0..h_count {
             let h = ih as f64 * h_step;

@@ -1,0 +1,184 @@
+//! `glare render`: synthetic frames of a scene as its camera records them, with a truth file
+//! per frame. Parses, calls `glare::render`, presents.
+
+use crate::cli::common::{self, Timer};
+use anyhow::{Context, Result};
+use clap::Args;
+use glare::render::{
+    noise::SensorModel, render_sequence, RenderSettings, Renderer, Schedule, ScheduleValue,
+};
+use glare::scene::Scene;
+use glare::GlareError;
+use serde_json::json;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene file (TOML); default: the paper's rig (`glare run --print-scene`).
+    pub scene: Option<PathBuf>,
+    /// Output directory: frame_NNNNN.png (16-bit RGB) and frame_NNNNN.truth.json.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Number of frames.
+    #[arg(long, default_value_t = 1)]
+    pub frames: usize,
+    /// Aspect ratio A = |f1|/|f2| ≥ 1 (1 = sphere), or START:STOP over the frames.
+    #[arg(long)]
+    pub aspect: Option<String>,
+    /// Rotation φ of the long axis about the vertical, degrees (0 = toward the camera), or START:STOP.
+    #[arg(long, allow_hyphen_values = true)]
+    pub rotation_deg: Option<String>,
+    /// Drop diameter, mm, or START:STOP.
+    #[arg(long)]
+    pub diameter_mm: Option<String>,
+    /// Azimuth θ of the lateral lights: V, START:STOP, or NAME=V,NAME=START:STOP.
+    #[arg(long)]
+    pub azimuth_deg: Option<String>,
+    /// Elevation Φ of the lateral lights, same forms as --azimuth-deg.
+    #[arg(long, allow_hyphen_values = true)]
+    pub elevation_deg: Option<String>,
+    /// Noise seed (frames are identical for the same seed).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Clear background as a fraction of full well in the backlight's brightest channel.
+    #[arg(long, default_value_t = 0.45)]
+    pub exposure: f64,
+    /// Irradiance of the lateral lights relative to the backlight: V or NAME=V,…
+    #[arg(long, default_value = "4")]
+    pub irradiance: String,
+    /// Full well, electrons.
+    #[arg(long, default_value_t = 16000.0)]
+    pub full_well_e: f64,
+    /// Read noise, electrons rms.
+    #[arg(long, default_value_t = 20.0)]
+    pub read_noise_e: f64,
+    /// ADC bits (stored scaled to 16 bits).
+    #[arg(long, default_value_t = 12)]
+    pub adc_bits: u32,
+    /// No shot or read noise (the expected signal, quantised).
+    #[arg(long)]
+    pub no_noise: bool,
+    /// Keep frames already in --out (both files present).
+    #[arg(long)]
+    pub resume: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `NAME=V,…` or a bare `V` (applied to `*`, every lateral light).
+fn per_light(field: &str, text: &str) -> Result<Vec<(String, ScheduleValue)>> {
+    text.split(',')
+        .map(|part| match part.split_once('=') {
+            Some((name, v)) => Ok((name.trim().to_string(), ScheduleValue::parse(field, v)?)),
+            None => Ok(("*".to_string(), ScheduleValue::parse(field, part)?)),
+        })
+        .collect()
+}
+
+pub fn run(args: RenderArgs) -> Result<()> {
+    let timer = Timer::start();
+    let scene = match &args.scene {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading scene file {}", path.display()))?;
+            Scene::from_toml(&text, &path.display().to_string())?
+        }
+        None => Scene::paper_rig(),
+    };
+    let value = |field: &str, t: &Option<String>| -> Result<Option<ScheduleValue>> {
+        Ok(t.as_deref().map(|t| ScheduleValue::parse(field, t)).transpose()?)
+    };
+    let schedule = Schedule {
+        frames: args.frames,
+        aspect: value("--aspect", &args.aspect)?,
+        rotation_deg: value("--rotation-deg", &args.rotation_deg)?,
+        diameter_mm: value("--diameter-mm", &args.diameter_mm)?,
+        azimuth_deg: match &args.azimuth_deg {
+            Some(t) => per_light("--azimuth-deg", t)?,
+            None => Vec::new(),
+        },
+        elevation_deg: match &args.elevation_deg {
+            Some(t) => per_light("--elevation-deg", t)?,
+            None => Vec::new(),
+        },
+    };
+    if args.frames == 0 {
+        return Err(GlareError::invalid("--frames", 0, "at least 1 frame").into());
+    }
+    let frames = schedule.frames(&scene)?;
+    let mut settings = RenderSettings {
+        sensor: SensorModel {
+            full_well_e: args.full_well_e,
+            read_noise_e: if args.no_noise { 0.0 } else { args.read_noise_e },
+            adc_bits: args.adc_bits,
+            black_level: 0.0,
+            shot_noise: !args.no_noise,
+        },
+        backlight_level: args.exposure,
+        seed: args.seed,
+        ..RenderSettings::default()
+    };
+    for (name, v) in per_light("--irradiance", &args.irradiance)? {
+        let v = v.at(0, 1);
+        if name == "*" {
+            settings.lateral_irradiance = v;
+        } else {
+            settings.irradiance.push((name, v));
+        }
+    }
+    let renderer = Renderer::new(&scene, &settings)?;
+    let bar = progress_bar(frames.len() as u64, "rendering");
+    let report = render_sequence(&renderer, &frames, &args.out, args.resume, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let summary = json!({
+        "out": args.out,
+        "frames": report.frames,
+        "rendered": report.rendered,
+        "skipped": report.skipped,
+        "scene": scene.name,
+        "settings": settings,
+        "schedule": schedule,
+        "lights": renderer.light_names(),
+        "transfer_matrix": renderer.transfer_matrix_json(),
+        "elapsed_s": timer.elapsed_s(),
+    });
+    if args.json {
+        common::print_json(&summary)?;
+    } else {
+        for f in &report.frames {
+            let clip = if f.clipped_pixels.iter().any(|&c| c > 0) {
+                format!("  clipped px R/G/B {:?}", f.clipped_pixels)
+            } else {
+                String::new()
+            };
+            let how = if f.skipped { "kept" } else { "rendered" };
+            println!("{how:>8} {}  ({:.3} s){clip}", f.file.display(), f.elapsed_s);
+        }
+        println!(
+            "{} frames ({} rendered, {} kept) in {} in {:.2} s",
+            report.frames.len(),
+            report.rendered,
+            report.skipped,
+            args.out.display(),
+            timer.elapsed_s()
+        );
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal.
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, eta {eta}")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar.set_message(what.to_string());
+    bar
+}
