@@ -1,0 +1,424 @@
+//! One frame: correction, contour, glare points, orders, Δ, shape, flags.
+
+use super::contour::{silhouette, Silhouette};
+use super::spots::{find_spots, Spot};
+use crate::error::{GlareError, Result};
+use crate::go::{self, GoOptions};
+use crate::render::lateral::sphere_point_px;
+use crate::render::Raster;
+use crate::scene::{Media, Scene};
+use crate::units::rad_to_deg;
+use nalgebra::DMatrix;
+use serde::Serialize;
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// C: light images from channel counts, `l_i = Σ_k C_ik I_k`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrectionMatrix {
+    pub lights: Vec<String>,
+    pub channels: Vec<String>,
+    /// lights × channels.
+    pub correction: Vec<Vec<f64>>,
+    /// The matrix file it came from (JSON).
+    pub source: Value,
+}
+
+impl CorrectionMatrix {
+    /// From a matrix file (`lights`, `channels`, `transfer`: rows = channels, columns = lights):
+    /// columns normalised to a largest entry of 1, C = T̂⁻¹ (paper Eq. 13; least squares when
+    /// there are more channels than lights).
+    pub fn from_matrix_json(value: &Value, origin: &str) -> Result<Self> {
+        let bad = |what: &str| GlareError::invalid(format!("{what} in {origin}"), "missing or malformed", "a matrix file with `lights`, `channels` and `transfer` (rows = channels)");
+        let names = |key: &str| -> Result<Vec<String>> {
+            value[key]
+                .as_array()
+                .ok_or_else(|| bad(key))?
+                .iter()
+                .map(|v| v.as_str().map(str::to_string).ok_or_else(|| bad(key)))
+                .collect()
+        };
+        let lights = names("lights")?;
+        let channels = names("channels")?;
+        let rows = value["transfer"].as_array().ok_or_else(|| bad("transfer"))?;
+        let (k, n) = (channels.len(), lights.len());
+        if rows.len() != k || k < n || n == 0 {
+            return Err(bad("transfer"));
+        }
+        let mut t = DMatrix::<f64>::zeros(k, n);
+        for (r, row) in rows.iter().enumerate() {
+            let row = row.as_array().ok_or_else(|| bad("transfer"))?;
+            if row.len() != n {
+                return Err(bad("transfer"));
+            }
+            for (c, v) in row.iter().enumerate() {
+                t[(r, c)] = v.as_f64().filter(|v| v.is_finite()).ok_or_else(|| bad("transfer"))?;
+            }
+        }
+        for c in 0..n {
+            let m = t.column(c).iter().fold(0.0f64, |a, v| a.max(*v));
+            if !(m > 0.0) {
+                return Err(GlareError::invalid(format!("transfer column {} in {origin}", lights[c]), m, "a light some channel sees (> 0)"));
+            }
+            t.column_mut(c).scale_mut(1.0 / m);
+        }
+        let tt = t.transpose();
+        let c = (&tt * &t)
+            .try_inverse()
+            .map(|inv| inv * tt)
+            .ok_or_else(|| GlareError::invalid(format!("transfer in {origin}"), "singular", "a transfer matrix whose lights the channels can tell apart"))?;
+        Ok(CorrectionMatrix {
+            lights,
+            channels,
+            correction: (0..n).map(|i| (0..k).map(|j| c[(i, j)]).collect()).collect(),
+            source: value.clone(),
+        })
+    }
+}
+
+/// What a frame is measured against.
+#[derive(Debug, Clone)]
+pub struct MeasureSetup {
+    pub scene: Scene,
+    pub matrix: CorrectionMatrix,
+    /// Stored value at and above which a raw sample counts as clipped.
+    pub saturation: u16,
+    /// Pixels per mm in the focus plane (from the scene's camera).
+    pub px_per_mm: f64,
+    /// Relative index of the drop at each lateral light's peak (scene order).
+    pub m: Vec<f64>,
+}
+
+impl MeasureSetup {
+    pub fn new(scene: &Scene, matrix: CorrectionMatrix, saturation: u16) -> Result<Self> {
+        scene.validate()?;
+        for name in scene.lights.iter().map(|l| &l.name).chain([&scene.backlight.name]) {
+            if !matrix.lights.contains(name) {
+                return Err(GlareError::invalid("matrix lights", matrix.lights.join(","), format!("a matrix with the scene's light `{name}`")));
+            }
+        }
+        let media = Media::resolve(&scene.droplet.medium, &scene.surrounding, &[scene.temperature_c])?;
+        let m = scene
+            .lights
+            .iter()
+            .map(|l| Ok(media.relative_index(scene.temperature_c, l.peak_nm)?.m_relative.re))
+            .collect::<Result<_>>()?;
+        Ok(MeasureSetup {
+            px_per_mm: scene.camera.pinhole()?.pixels_per_mm(),
+            scene: scene.clone(),
+            matrix,
+            saturation,
+            m,
+        })
+    }
+}
+
+/// A measured glare point.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MeasuredPoint {
+    pub light: String,
+    /// Attributed Debye order (None: no prediction near it).
+    pub p: Option<u32>,
+    /// Sensor position (u, v), px from the frame centre, u right, v up.
+    pub sensor_px: [f64; 2],
+    /// Corrected counts summed over the spot.
+    pub intensity: f64,
+    pub peak: f64,
+    pub clipped: bool,
+}
+
+/// (A, φ) from the ellipsoid inverse.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ShapeEstimate {
+    pub aspect: f64,
+    pub rotation_deg: f64,
+    pub uncertainty_aspect: f64,
+    pub uncertainty_rotation_deg: f64,
+    pub residual_px: f64,
+    pub statement: String,
+}
+
+/// One frame's measurement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrameMeasurement {
+    pub frame: String,
+    pub file: String,
+    pub silhouette: Option<Silhouette>,
+    pub glare_points: Vec<MeasuredPoint>,
+    /// Δ = u − u_axis of each lateral light's p = 0 point and the backlight's p = 1, px.
+    pub delta_px: BTreeMap<String, f64>,
+    pub shape: Option<ShapeEstimate>,
+    /// Mean corrected intensity of each light's image over the frame (paper Figs. 6, 11).
+    pub mean_intensity: BTreeMap<String, f64>,
+    /// Clipped raw pixels (any channel).
+    pub clipped_pixels: usize,
+    pub flags: Vec<String>,
+    /// Why the frame could not be measured at all.
+    pub error: Option<String>,
+}
+
+impl FrameMeasurement {
+    /// A row for a frame that could not be read.
+    pub fn unreadable(frame: &str, file: &str, error: &str) -> Self {
+        FrameMeasurement {
+            frame: frame.into(),
+            file: file.into(),
+            silhouette: None,
+            glare_points: Vec::new(),
+            delta_px: BTreeMap::new(),
+            shape: None,
+            mean_intensity: BTreeMap::new(),
+            clipped_pixels: 0,
+            flags: vec!["unreadable".into()],
+            error: Some(error.into()),
+        }
+    }
+}
+
+/// Measures one frame of interleaved counts (`channels` per pixel, the matrix's channel order).
+pub fn measure_frame(
+    setup: &MeasureSetup,
+    frame: &str,
+    file: &str,
+    width: u32,
+    height: u32,
+    data: &[u16],
+) -> FrameMeasurement {
+    let nch = setup.matrix.channels.len();
+    let npx = width as usize * height as usize;
+    if data.len() != npx * nch || npx == 0 {
+        return FrameMeasurement::unreadable(frame, file, &format!("{} samples for {width}×{height}×{nch}", data.len()));
+    }
+    let raster = Raster { width, height, px_per_mm: setup.px_per_mm };
+    // colour correction and clipping mask
+    let nl = setup.matrix.lights.len();
+    let mut planes = vec![vec![0.0f32; npx]; nl];
+    let mut clipped = vec![false; npx];
+    for p in 0..npx {
+        let px = &data[p * nch..(p + 1) * nch];
+        clipped[p] = px.iter().any(|&v| v >= setup.saturation);
+        for (i, row) in setup.matrix.correction.iter().enumerate() {
+            planes[i][p] = row.iter().zip(px).map(|(c, &v)| c * v as f64).sum::<f64>() as f32;
+        }
+    }
+    let index = |name: &str| setup.matrix.lights.iter().position(|l| l == name).unwrap_or(0);
+    let mut flags = Vec::new();
+    let mean_intensity = setup
+        .matrix
+        .lights
+        .iter()
+        .zip(&planes)
+        .map(|(n, p)| (n.clone(), p.iter().map(|&v| v as f64).sum::<f64>() / npx as f64))
+        .collect();
+    // silhouette in the backlight image
+    let back = &planes[index(&setup.scene.backlight.name)];
+    let background = border_median(back, &raster);
+    let sil = if background > 0.0 { silhouette(back, &raster, 0.5 * background) } else { None };
+    let sil = sil.filter(|s| s.area_px2 > 50.0);
+    if sil.is_none() {
+        flags.push("no_drop".to_string());
+    }
+    if sil.as_ref().is_some_and(|s| s.touches_border) {
+        flags.push("drop_cut_by_border".to_string());
+    }
+    // region: dark pixels of the backlight grown by 4 px
+    let region = sil.as_ref().map(|_| {
+        let dark: Vec<bool> = back.iter().map(|&v| (v as f64) < 0.5 * background).collect();
+        dilate(&dilate(&dark, &raster, 2), &raster, 2)
+    });
+    let mut points = Vec::new();
+    let mut delta = BTreeMap::new();
+    for (li, light) in setup.scene.lights.iter().enumerate() {
+        let plane = &planes[index(&light.name)];
+        let spots = find_spots(plane, &raster, region.as_deref(), &clipped, 8.0, 0.03, 3.0);
+        if spots.is_empty() {
+            flags.push(format!("no_glare_point:{}", light.name));
+            continue;
+        }
+        let predicted = predict(setup, li, sil.as_ref());
+        let attributed = attribute(&spots, &predicted, sil.as_ref());
+        if spots.len() > predicted.len().max(1) {
+            flags.push(format!("more_glare_points_than_predicted:{}", light.name));
+        }
+        if spots.iter().any(|s| s.clipped) {
+            flags.push(format!("clipped_glare_point:{}", light.name));
+        }
+        if attributed.iter().any(Option::is_none) {
+            flags.push(format!("unattributed_glare_point:{}", light.name));
+        }
+        for (s, p) in spots.iter().zip(&attributed) {
+            if *p == Some(0) && !delta.contains_key(&light.name) {
+                if let Some(sil) = &sil {
+                    delta.insert(light.name.clone(), s.sensor_px[0] - sil.axis_u_px);
+                }
+            }
+            points.push(MeasuredPoint {
+                light: light.name.clone(),
+                p: *p,
+                sensor_px: s.sensor_px,
+                intensity: s.intensity,
+                peak: s.peak,
+                clipped: s.clipped,
+            });
+        }
+    }
+    // the backlight's p = 1 spot: bright inside the silhouette
+    if let (Some(sil), Some(region)) = (&sil, &region) {
+        let inner: Vec<bool> = region.iter().zip(back).map(|(&r, &v)| r && (v as f64) > 0.5 * background).collect();
+        let interior = erode_to_contour(&inner, sil, &raster);
+        let spots = find_spots(back, &raster, Some(&interior), &clipped, 8.0, 0.3, 3.0);
+        match spots.first() {
+            Some(s) => {
+                delta.insert(setup.scene.backlight.name.clone(), s.sensor_px[0] - sil.axis_u_px);
+                points.push(MeasuredPoint {
+                    light: setup.scene.backlight.name.clone(),
+                    p: Some(1),
+                    sensor_px: s.sensor_px,
+                    intensity: s.intensity,
+                    peak: s.peak,
+                    clipped: s.clipped,
+                });
+            }
+            None => flags.push(format!("no_glare_point:{}", setup.scene.backlight.name)),
+        }
+    }
+    let shape = match &sil {
+        Some(sil) => super::shape::estimate(setup, sil, &points, &delta),
+        None => Err("no contour".to_string()),
+    };
+    let shape = match shape {
+        Ok(s) => Some(s),
+        Err(why) => {
+            flags.push(format!("no_shape: {why}"));
+            None
+        }
+    };
+    FrameMeasurement {
+        frame: frame.into(),
+        file: file.into(),
+        silhouette: sil,
+        glare_points: points,
+        delta_px: delta,
+        shape,
+        mean_intensity,
+        clipped_pixels: clipped.iter().filter(|&&c| c).count(),
+        flags,
+        error: None,
+    }
+}
+
+/// Median of the frame's outermost 8 pixels on every side (the clear background).
+fn border_median(plane: &[f32], raster: &Raster) -> f64 {
+    let (w, h) = (raster.width as usize, raster.height as usize);
+    let b = 8.min(w / 4).min(h / 4).max(1);
+    let mut v: Vec<f64> = (0..h)
+        .flat_map(|r| (0..w).map(move |c| (r, c)))
+        .filter(|&(r, c)| r < b || c < b || r >= h - b || c >= w - b)
+        .map(|(r, c)| plane[r * w + c] as f64)
+        .collect();
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mid = v.len() / 2;
+    v.select_nth_unstable_by(mid, f64::total_cmp);
+    v[mid]
+}
+
+/// Box dilation by `r` pixels.
+fn dilate(mask: &[bool], raster: &Raster, r: usize) -> Vec<bool> {
+    let (w, h) = (raster.width as usize, raster.height as usize);
+    let mut rows = vec![false; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            if mask[y * w + x] {
+                for xx in x.saturating_sub(r)..=(x + r).min(w - 1) {
+                    rows[y * w + xx] = true;
+                }
+            }
+        }
+    }
+    let mut out = vec![false; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            if rows[y * w + x] {
+                for yy in y.saturating_sub(r)..=(y + r).min(h - 1) {
+                    out[yy * w + x] = true;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Keeps the pixels of `mask` at least 6 px inside the contour's extent around its centre
+/// (drops the bright rim of the background at the contour).
+fn erode_to_contour(mask: &[bool], sil: &Silhouette, raster: &Raster) -> Vec<bool> {
+    let (w, h) = (raster.width as usize, raster.height as usize);
+    let (a, b) = ((0.5 * sil.width_px - 6.0).max(1.0), (0.5 * sil.height_px - 6.0).max(1.0));
+    (0..w * h)
+        .map(|i| {
+            let (u, v) = raster.centre_uv(i % w, i / w);
+            let (du, dv) = ((u - sil.axis_u_px) / a, (v - sil.centre_v_px) / b);
+            mask[i] && du * du + dv * dv <= 1.0
+        })
+        .collect()
+}
+
+/// Predicted glare points of lateral light `li` (GO visible orders) on the sphere of the
+/// contour's size: (p, relative intensity, sensor position).
+fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u32, f64, [f64; 2])> {
+    let Some(sil) = sil else { return Vec::new() };
+    let light = &setup.scene.lights[li];
+    let position = light.position();
+    let Ok(plane) = position.scattering_plane() else { return Vec::new() };
+    let Ok(camera) = setup.scene.camera.pinhole() else { return Vec::new() };
+    let radius_mm = 0.25 * (sil.width_px + sil.height_px) / setup.px_per_mm;
+    let options = GoOptions {
+        pmax: setup.scene.study.pmax as u32,
+        threshold: setup.scene.study.visibility_threshold,
+        ..GoOptions::default()
+    };
+    let theta = rad_to_deg(plane.scattering_angle_rad());
+    go::glare_points(setup.m[li], theta, &options)
+        .unwrap_or_default()
+        .into_iter()
+        .filter(|g| g.visible)
+        .filter_map(|g| {
+            let px = sphere_point_px(radius_mm, &plane, &camera, g.w)?;
+            Some((g.p, g.relative_intensity.unwrap_or(1.0), [px[0] + sil.axis_u_px, px[1] + sil.centre_v_px]))
+        })
+        .collect()
+}
+
+/// Orders for `spots` (brightest first): the brightest spot takes the brightest prediction
+/// within 35 % of the radius, the others the nearest free prediction within 12 %.
+fn attribute(spots: &[Spot], predicted: &[(u32, f64, [f64; 2])], sil: Option<&Silhouette>) -> Vec<Option<u32>> {
+    let radius = sil.map_or(100.0, |s| 0.25 * (s.width_px + s.height_px));
+    let mut taken = vec![false; predicted.len()];
+    let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    spots
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let choice = if k == 0 {
+                predicted
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, p)| dist(p.2, s.sensor_px) <= 0.35 * radius)
+                    .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+                    .map(|(i, _)| i)
+            } else {
+                predicted
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, p)| !taken[*i] && dist(p.2, s.sensor_px) <= 0.12 * radius)
+                    .min_by(|a, b| dist(a.1 .2, s.sensor_px).total_cmp(&dist(b.1 .2, s.sensor_px)))
+                    .map(|(i, _)| i)
+            };
+            choice.map(|i| {
+                taken[i] = true;
+                predicted[i].0
+            })
+        })
+        .collect()
+}

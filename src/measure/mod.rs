@@ -1,0 +1,34 @@
+//! The paper's evaluation of a recording, frame by frame: colour correction (paper Eq. 13), the
+//! shadowgraph contour with subpixel edges, its centre and symmetry axis, the glare points in
+//! each light's channel with their order attributed from the rig's prediction, Δ per light
+//! (paper Fig. 14b), (A, φ) from the ellipsoid inverse, and flags.
+//!
+//! - **Correction.** `l = C·I` per pixel, C the inverse of the column-normalised transfer
+//!   matrix: each light's image in the counts of its brightest channel.
+//! - **Contour** ([`contour::silhouette`]): marching squares on the backlight's image at half
+//!   the clear background (the median of the frame border); the closed contour of largest
+//!   area. Axis = centre of the horizontal extent, from parabolas fitted at the extremes.
+//! - **Glare points** ([`spots::find_spots`]): in each lateral light's image, within the
+//!   silhouette grown by 4 px, connected pixels above max(8σ, 3 % of the maximum), σ the MAD
+//!   noise; centre = centroid above 10 % of the spot's peak. The backlight's p = 1 spot: the
+//!   bright region inside the silhouette.
+//! - **Orders.** The rig's prediction for a sphere of the contour's size (geometrical optics
+//!   at each light's scattering angle, positions w·ê relative to the contour centre): the
+//!   brightest spot is the brightest predicted order (p = 0 for the paper's lateral lights),
+//!   the others the nearest prediction within 12 % of the radius.
+//! - **Flags**: `no_drop`, `drop_cut_by_border`, `no_glare_point:<light>`,
+//!   `clipped_glare_point:<light>`, `more_glare_points_than_predicted:<light>` (a non-convex
+//!   interface, paper section 4.4), `unattributed_glare_point:<light>`, `no_shape` (the inverse
+//!   had no two Δ, or failed), `unreadable` (the file could not be read: its row carries the
+//!   error and the other frames go on).
+
+pub mod contour;
+pub mod spots;
+mod frame;
+mod sequence;
+mod shape;
+
+pub use frame::{
+    measure_frame, CorrectionMatrix, FrameMeasurement, MeasureSetup, MeasuredPoint, ShapeEstimate,
+};
+pub use sequence::{list_frames, measure_recording, MeasureReport, CSV_FILE};
