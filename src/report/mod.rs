@@ -7,6 +7,7 @@
 
 pub mod figures;
 mod finite;
+pub mod orders;
 mod scene;
 
 pub use finite::first_non_finite;
@@ -44,10 +45,11 @@ pub fn file_stem(name: &str) -> String {
 pub fn require_finite<T: serde::Serialize + ?Sized>(value: &T, what: &str) -> Result<()> {
     match first_non_finite(value) {
         None => Ok(()),
-        Some(path) => Err(GlareError::NoConvergence {
-            what: format!("{what} {}", path.trim_start_matches('$')),
-            detail: "non-finite number in the result".into(),
-        }),
+        Some(path) => Err(GlareError::non_finite(
+            format!("{what} {}", path.trim_start_matches('$')),
+            "NaN or ∞",
+            "refused (it would be written as null)",
+        )),
     }
 }
 
