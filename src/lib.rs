@@ -16,6 +16,7 @@ pub mod debye;
 pub mod geometry;
 pub mod glare;
 pub mod go;
+pub mod measure;
 pub mod medium;
 pub mod mie;
 pub mod plot;

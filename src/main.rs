@@ -63,6 +63,9 @@ enum Command {
         after_help = "Examples:\n  glare render --out frames\n  glare render --out seq --frames 12 --aspect 1.25 --rotation-deg 0:165 --elevation-deg 45 --azimuth-deg 95"
     )]
     Render(cli::render::RenderArgs),
+    /// Measure recordings: contour, glare points per light, Δ, (A, φ), flags, per frame.
+    #[command(after_help = "Example:\n  glare measure --input frames --out measured --json")]
+    Measure(cli::measure::MeasureArgs),
     /// Speed benchmarks (best of 3) for peer-timing scripts.
     #[command(after_help = "Example:\n  glare bench mie --json")]
     Bench(cli::bench::BenchArgs),
@@ -87,6 +90,7 @@ fn main() {
         Command::Image(args) => cli::image::run(args),
         Command::Bench(args) => cli::bench::run(args),
         Command::Render(args) => cli::render::run(args),
+        Command::Measure(args) => cli::measure::run(args),
         Command::Study(args) => cli::study::run(args),
     };
     if let Err(err) = result {

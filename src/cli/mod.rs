@@ -8,6 +8,7 @@ pub mod convergence_image;
 pub mod debye;
 pub mod image;
 pub mod index;
+pub mod measure;
 pub mod mie;
 pub mod orders;
 pub mod rainbow;

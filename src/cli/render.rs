@@ -87,7 +87,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
         None => Scene::paper_rig(),
     };
     let value = |field: &str, t: &Option<String>| -> Result<Option<ScheduleValue>> {
-        Ok(t.as_deref().map(|t| ScheduleValue::parse(field, t)).transpose()?)
+        Ok(t.as_deref()
+            .map(|t| ScheduleValue::parse(field, t))
+            .transpose()?)
     };
     let schedule = Schedule {
         frames: args.frames,
@@ -110,7 +112,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
     let mut settings = RenderSettings {
         sensor: SensorModel {
             full_well_e: args.full_well_e,
-            read_noise_e: if args.no_noise { 0.0 } else { args.read_noise_e },
+            read_noise_e: if args.no_noise {
+                0.0
+            } else {
+                args.read_noise_e
+            },
             adc_bits: args.adc_bits,
             black_level: 0.0,
             shot_noise: !args.no_noise,
@@ -153,7 +159,11 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 String::new()
             };
             let how = if f.skipped { "kept" } else { "rendered" };
-            println!("{how:>8} {}  ({:.3} s){clip}", f.file.display(), f.elapsed_s);
+            println!(
+                "{how:>8} {}  ({:.3} s){clip}",
+                f.file.display(),
+                f.elapsed_s
+            );
         }
         println!(
             "{} frames ({} rendered, {} kept) in {} in {:.2} s",

@@ -4,7 +4,7 @@
 use crate::render::Raster;
 
 /// The silhouette found in a backlight image.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Silhouette {
     /// Closed polyline in sensor pixels (u, v), first point not repeated.
     pub contour_px: Vec<[f64; 2]>,
@@ -43,11 +43,20 @@ pub fn silhouette(plane: &[f32], raster: &Raster, level: f64) -> Option<Silhouet
     let point_on = |id: usize| -> [f64; 2] {
         let cell = id / 2;
         let (c, r) = (cell % w, cell / w);
-        let (c2, r2) = if id % 2 == 0 { (c + 1, r) } else { (c, r + 1) };
+        let (c2, r2) = if id.is_multiple_of(2) {
+            (c + 1, r)
+        } else {
+            (c, r + 1)
+        };
         let (a, b) = (plane[r * w + c] as f64, plane[r2 * w + c2] as f64);
-        let t = if (b - a).abs() > 0.0 { ((level - a) / (b - a)).clamp(0.0, 1.0) } else { 0.5 };
+        let t = if (b - a).abs() > 0.0 {
+            ((level - a) / (b - a)).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
         let x = c as f64 - 0.5 + t * (c2 as f64 - c as f64);
         let y = r as f64 - 0.5 + t * (r2 as f64 - r as f64);
+        let [x, y] = refine_by_coverage(plane, w, h, level, c, r, id.is_multiple_of(2), [x, y]);
         raster.uv_of_xy([x, y])
     };
     // next-edge map: each crossing edge links to another within its cell (consistent
@@ -55,7 +64,12 @@ pub fn silhouette(plane: &[f32], raster: &Raster, level: f64) -> Option<Silhouet
     let mut next: std::collections::HashMap<usize, usize> = std::collections::HashMap::new();
     for r in 0..h - 1 {
         for c in 0..w - 1 {
-            let (tl, tr, br, bl) = (inside(c, r), inside(c + 1, r), inside(c + 1, r + 1), inside(c, r + 1));
+            let (tl, tr, br, bl) = (
+                inside(c, r),
+                inside(c + 1, r),
+                inside(c + 1, r + 1),
+                inside(c, r + 1),
+            );
             let idx = (tl as u8) | (tr as u8) << 1 | (br as u8) << 2 | (bl as u8) << 3;
             if idx == 0 || idx == 15 {
                 continue;
@@ -122,7 +136,10 @@ pub fn silhouette(plane: &[f32], raster: &Raster, level: f64) -> Option<Silhouet
     let (area, pts) = best?;
     let (umin, umax) = extreme(&pts, 0);
     let (vmin, vmax) = extreme(&pts, 1);
-    let [half_w, half_h] = [0.5 * raster.width as f64 - 1.5, 0.5 * raster.height as f64 - 1.5];
+    let [half_w, half_h] = [
+        0.5 * raster.width as f64 - 1.5,
+        0.5 * raster.height as f64 - 1.5,
+    ];
     let touches_border = pts
         .iter()
         .any(|p| p[0].abs() >= half_w || p[1].abs() >= half_h);
@@ -138,6 +155,51 @@ pub fn silhouette(plane: &[f32], raster: &Raster, level: f64) -> Option<Silhouet
     })
 }
 
+/// Edge position from the dark length in a 6-pixel window across the edge (along the row for a
+/// crossing between columns, along the column otherwise): an area-sampled or energy-preserving
+/// blurred edge holds exactly its dark length there, where linear interpolation between pixel
+/// centres is biased by up to 0.1 px. Kept only if the window runs from clear (> ¾ of the
+/// background, 2·level) to dark (< ¼) and moves the vertex by < 1 px.
+#[allow(clippy::too_many_arguments)]
+fn refine_by_coverage(
+    plane: &[f32],
+    w: usize,
+    h: usize,
+    level: f64,
+    c: usize,
+    r: usize,
+    along_row: bool,
+    xy: [f64; 2],
+) -> [f64; 2] {
+    let bg = 2.0 * level;
+    let (i0, n) = if along_row { (c, w) } else { (r, h) };
+    if i0 < 2 || i0 + 3 >= n || bg <= 0.0 {
+        return xy;
+    }
+    let at = |i: usize| -> f64 {
+        let idx = if along_row { r * w + i } else { i * w + c };
+        plane[idx] as f64 / bg
+    };
+    let (first, last) = (at(i0 - 2), at(i0 + 3));
+    let dark: f64 = (i0 - 2..=i0 + 3).map(|i| 1.0 - at(i)).sum();
+    // padded pixel i spans image coordinate [i − 1, i]
+    let (lo, hi) = (i0 as f64 - 3.0, i0 as f64 + 3.0);
+    let edge = if first > 0.75 && last < 0.25 {
+        hi - dark
+    } else if first < 0.25 && last > 0.75 {
+        lo + dark
+    } else {
+        return xy;
+    };
+    let k = if along_row { 0 } else { 1 };
+    if (edge - xy[k]).abs() >= 1.0 {
+        return xy;
+    }
+    let mut out = xy;
+    out[k] = edge;
+    out
+}
+
 fn signed_area(pts: &[[f64; 2]]) -> f64 {
     let n = pts.len();
     0.5 * (0..n)
@@ -149,7 +211,8 @@ fn signed_area(pts: &[[f64; 2]]) -> f64 {
 }
 
 /// Subpixel extremes of coordinate `k` of a closed contour: a parabola k(other) fitted by least
-/// squares to the vertices within 12 % of the extent from each extreme vertex.
+/// squares to the vertices within ±10 % of the extent around the extreme, re-centred on the
+/// fitted vertex.
 fn extreme(pts: &[[f64; 2]], k: usize) -> (f64, f64) {
     let o = 1 - k;
     let (mut lo, mut hi) = (f64::MAX, f64::MIN);
@@ -167,17 +230,28 @@ fn extreme(pts: &[[f64; 2]], k: usize) -> (f64, f64) {
     let span = (pts.iter().map(|p| p[o]).fold(f64::MIN, f64::max)
         - pts.iter().map(|p| p[o]).fold(f64::MAX, f64::min))
     .max(1.0);
+    // the window is re-centred on the fitted vertex so that it is symmetric about it
+    // (an off-centre window biases the vertex of a parabola fitted to a circle)
     let fit = |i0: usize, sign: f64| -> f64 {
-        let c = pts[i0][o];
-        let near: Vec<(f64, f64)> = pts
-            .iter()
-            .filter(|p| (p[o] - c).abs() <= 0.12 * span && sign * (p[k] - pts[i0][k]) > -0.1 * span)
-            .map(|p| (p[o] - c, p[k]))
-            .collect();
-        match fit_parabola(&near) {
-            Some((a, b, cc)) if a * sign < 0.0 => cc - b * b / (4.0 * a),
-            _ => pts[i0][k],
+        let mut c = pts[i0][o];
+        let mut best = pts[i0][k];
+        for _ in 0..4 {
+            let near: Vec<(f64, f64)> = pts
+                .iter()
+                .filter(|p| {
+                    (p[o] - c).abs() <= 0.1 * span && sign * (p[k] - pts[i0][k]) > -0.1 * span
+                })
+                .map(|p| (p[o] - c, p[k]))
+                .collect();
+            match fit_parabola(&near) {
+                Some((a, b, cc)) if a * sign < 0.0 && (b / (2.0 * a)).abs() < 0.1 * span => {
+                    best = cc - b * b / (4.0 * a);
+                    c -= b / (2.0 * a);
+                }
+                _ => break,
+            }
         }
+        best
     };
     (fit(ilo, -1.0), fit(ihi, 1.0))
 }
@@ -241,7 +315,11 @@ mod tests {
             let plane = disc(&raster, u0, v0, r);
             let s = silhouette(&plane, &raster, 0.5).unwrap();
             assert!((s.axis_u_px - u0).abs() < 0.03, "{} vs {u0}", s.axis_u_px);
-            assert!((s.centre_v_px - v0).abs() < 0.03, "{} vs {v0}", s.centre_v_px);
+            assert!(
+                (s.centre_v_px - v0).abs() < 0.03,
+                "{} vs {v0}",
+                s.centre_v_px
+            );
             assert!((s.width_px - 2.0 * r).abs() < 0.06, "{}", s.width_px);
             assert!((s.area_px2 / (std::f64::consts::PI * r * r) - 1.0).abs() < 2e-3);
             assert!(!s.touches_border);

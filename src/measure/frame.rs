@@ -29,7 +29,13 @@ impl CorrectionMatrix {
     /// columns normalised to a largest entry of 1, C = T̂⁻¹ (paper Eq. 13; least squares when
     /// there are more channels than lights).
     pub fn from_matrix_json(value: &Value, origin: &str) -> Result<Self> {
-        let bad = |what: &str| GlareError::invalid(format!("{what} in {origin}"), "missing or malformed", "a matrix file with `lights`, `channels` and `transfer` (rows = channels)");
+        let bad = |what: &str| {
+            GlareError::invalid(
+                format!("{what} in {origin}"),
+                "missing or malformed",
+                "a matrix file with `lights`, `channels` and `transfer` (rows = channels)",
+            )
+        };
         let names = |key: &str| -> Result<Vec<String>> {
             value[key]
                 .as_array()
@@ -40,7 +46,9 @@ impl CorrectionMatrix {
         };
         let lights = names("lights")?;
         let channels = names("channels")?;
-        let rows = value["transfer"].as_array().ok_or_else(|| bad("transfer"))?;
+        let rows = value["transfer"]
+            .as_array()
+            .ok_or_else(|| bad("transfer"))?;
         let (k, n) = (channels.len(), lights.len());
         if rows.len() != k || k < n || n == 0 {
             return Err(bad("transfer"));
@@ -52,13 +60,20 @@ impl CorrectionMatrix {
                 return Err(bad("transfer"));
             }
             for (c, v) in row.iter().enumerate() {
-                t[(r, c)] = v.as_f64().filter(|v| v.is_finite()).ok_or_else(|| bad("transfer"))?;
+                t[(r, c)] = v
+                    .as_f64()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| bad("transfer"))?;
             }
         }
-        for c in 0..n {
+        for (c, light) in lights.iter().enumerate() {
             let m = t.column(c).iter().fold(0.0f64, |a, v| a.max(*v));
-            if !(m > 0.0) {
-                return Err(GlareError::invalid(format!("transfer column {} in {origin}", lights[c]), m, "a light some channel sees (> 0)"));
+            if m.is_nan() || m <= 0.0 {
+                return Err(GlareError::invalid(
+                    format!("transfer column {light} in {origin}"),
+                    m,
+                    "a light some channel sees (> 0)",
+                ));
             }
             t.column_mut(c).scale_mut(1.0 / m);
         }
@@ -66,11 +81,19 @@ impl CorrectionMatrix {
         let c = (&tt * &t)
             .try_inverse()
             .map(|inv| inv * tt)
-            .ok_or_else(|| GlareError::invalid(format!("transfer in {origin}"), "singular", "a transfer matrix whose lights the channels can tell apart"))?;
+            .ok_or_else(|| {
+                GlareError::invalid(
+                    format!("transfer in {origin}"),
+                    "singular",
+                    "a transfer matrix whose lights the channels can tell apart",
+                )
+            })?;
         Ok(CorrectionMatrix {
             lights,
             channels,
-            correction: (0..n).map(|i| (0..k).map(|j| c[(i, j)]).collect()).collect(),
+            correction: (0..n)
+                .map(|i| (0..k).map(|j| c[(i, j)]).collect())
+                .collect(),
             source: value.clone(),
         })
     }
@@ -92,16 +115,34 @@ pub struct MeasureSetup {
 impl MeasureSetup {
     pub fn new(scene: &Scene, matrix: CorrectionMatrix, saturation: u16) -> Result<Self> {
         scene.validate()?;
-        for name in scene.lights.iter().map(|l| &l.name).chain([&scene.backlight.name]) {
+        for name in scene
+            .lights
+            .iter()
+            .map(|l| &l.name)
+            .chain([&scene.backlight.name])
+        {
             if !matrix.lights.contains(name) {
-                return Err(GlareError::invalid("matrix lights", matrix.lights.join(","), format!("a matrix with the scene's light `{name}`")));
+                return Err(GlareError::invalid(
+                    "matrix lights",
+                    matrix.lights.join(","),
+                    format!("a matrix with the scene's light `{name}`"),
+                ));
             }
         }
-        let media = Media::resolve(&scene.droplet.medium, &scene.surrounding, &[scene.temperature_c])?;
+        let media = Media::resolve(
+            &scene.droplet.medium,
+            &scene.surrounding,
+            &[scene.temperature_c],
+        )?;
         let m = scene
             .lights
             .iter()
-            .map(|l| Ok(media.relative_index(scene.temperature_c, l.peak_nm)?.m_relative.re))
+            .map(|l| {
+                Ok(media
+                    .relative_index(scene.temperature_c, l.peak_nm)?
+                    .m_relative
+                    .re)
+            })
             .collect::<Result<_>>()?;
         Ok(MeasureSetup {
             px_per_mm: scene.camera.pinhole()?.pixels_per_mm(),
@@ -114,7 +155,7 @@ impl MeasureSetup {
 }
 
 /// A measured glare point.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct MeasuredPoint {
     pub light: String,
     /// Attributed Debye order (None: no prediction near it).
@@ -128,7 +169,7 @@ pub struct MeasuredPoint {
 }
 
 /// (A, φ) from the ellipsoid inverse.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct ShapeEstimate {
     pub aspect: f64,
     pub rotation_deg: f64,
@@ -139,7 +180,7 @@ pub struct ShapeEstimate {
 }
 
 /// One frame's measurement.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct FrameMeasurement {
     pub frame: String,
     pub file: String,
@@ -187,9 +228,17 @@ pub fn measure_frame(
     let nch = setup.matrix.channels.len();
     let npx = width as usize * height as usize;
     if data.len() != npx * nch || npx == 0 {
-        return FrameMeasurement::unreadable(frame, file, &format!("{} samples for {width}×{height}×{nch}", data.len()));
+        return FrameMeasurement::unreadable(
+            frame,
+            file,
+            &format!("{} samples for {width}×{height}×{nch}", data.len()),
+        );
     }
-    let raster = Raster { width, height, px_per_mm: setup.px_per_mm };
+    let raster = Raster {
+        width,
+        height,
+        px_per_mm: setup.px_per_mm,
+    };
     // colour correction and clipping mask
     let nl = setup.matrix.lights.len();
     let mut planes = vec![vec![0.0f32; npx]; nl];
@@ -201,19 +250,35 @@ pub fn measure_frame(
             planes[i][p] = row.iter().zip(px).map(|(c, &v)| c * v as f64).sum::<f64>() as f32;
         }
     }
-    let index = |name: &str| setup.matrix.lights.iter().position(|l| l == name).unwrap_or(0);
+    let index = |name: &str| {
+        setup
+            .matrix
+            .lights
+            .iter()
+            .position(|l| l == name)
+            .unwrap_or(0)
+    };
     let mut flags = Vec::new();
     let mean_intensity = setup
         .matrix
         .lights
         .iter()
         .zip(&planes)
-        .map(|(n, p)| (n.clone(), p.iter().map(|&v| v as f64).sum::<f64>() / npx as f64))
+        .map(|(n, p)| {
+            (
+                n.clone(),
+                p.iter().map(|&v| v as f64).sum::<f64>() / npx as f64,
+            )
+        })
         .collect();
     // silhouette in the backlight image
     let back = &planes[index(&setup.scene.backlight.name)];
     let background = border_median(back, &raster);
-    let sil = if background > 0.0 { silhouette(back, &raster, 0.5 * background) } else { None };
+    let sil = if background > 0.0 {
+        silhouette(back, &raster, 0.5 * background)
+    } else {
+        None
+    };
     let sil = sil.filter(|s| s.area_px2 > 50.0);
     if sil.is_none() {
         flags.push("no_drop".to_string());
@@ -223,7 +288,10 @@ pub fn measure_frame(
     }
     // region: dark pixels of the backlight grown by 4 px
     let region = sil.as_ref().map(|_| {
-        let dark: Vec<bool> = back.iter().map(|&v| (v as f64) < 0.5 * background).collect();
+        let dark: Vec<bool> = back
+            .iter()
+            .map(|&v| (v as f64) < 0.5 * background)
+            .collect();
         dilate(&dilate(&dark, &raster, 2), &raster, 2)
     });
     let mut points = Vec::new();
@@ -264,12 +332,19 @@ pub fn measure_frame(
     }
     // the backlight's p = 1 spot: bright inside the silhouette
     if let (Some(sil), Some(region)) = (&sil, &region) {
-        let inner: Vec<bool> = region.iter().zip(back).map(|(&r, &v)| r && (v as f64) > 0.5 * background).collect();
+        let inner: Vec<bool> = region
+            .iter()
+            .zip(back)
+            .map(|(&r, &v)| r && (v as f64) > 0.5 * background)
+            .collect();
         let interior = erode_to_contour(&inner, sil, &raster);
         let spots = find_spots(back, &raster, Some(&interior), &clipped, 8.0, 0.3, 3.0);
         match spots.first() {
             Some(s) => {
-                delta.insert(setup.scene.backlight.name.clone(), s.sensor_px[0] - sil.axis_u_px);
+                delta.insert(
+                    setup.scene.backlight.name.clone(),
+                    s.sensor_px[0] - sil.axis_u_px,
+                );
                 points.push(MeasuredPoint {
                     light: setup.scene.backlight.name.clone(),
                     p: Some(1),
@@ -354,7 +429,10 @@ fn dilate(mask: &[bool], raster: &Raster, r: usize) -> Vec<bool> {
 /// (drops the bright rim of the background at the contour).
 fn erode_to_contour(mask: &[bool], sil: &Silhouette, raster: &Raster) -> Vec<bool> {
     let (w, h) = (raster.width as usize, raster.height as usize);
-    let (a, b) = ((0.5 * sil.width_px - 6.0).max(1.0), (0.5 * sil.height_px - 6.0).max(1.0));
+    let (a, b) = (
+        (0.5 * sil.width_px - 6.0).max(1.0),
+        (0.5 * sil.height_px - 6.0).max(1.0),
+    );
     (0..w * h)
         .map(|i| {
             let (u, v) = raster.centre_uv(i % w, i / w);
@@ -370,8 +448,12 @@ fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u3
     let Some(sil) = sil else { return Vec::new() };
     let light = &setup.scene.lights[li];
     let position = light.position();
-    let Ok(plane) = position.scattering_plane() else { return Vec::new() };
-    let Ok(camera) = setup.scene.camera.pinhole() else { return Vec::new() };
+    let Ok(plane) = position.scattering_plane() else {
+        return Vec::new();
+    };
+    let Ok(camera) = setup.scene.camera.pinhole() else {
+        return Vec::new();
+    };
     let radius_mm = 0.25 * (sil.width_px + sil.height_px) / setup.px_per_mm;
     let options = GoOptions {
         pmax: setup.scene.study.pmax as u32,
@@ -385,14 +467,22 @@ fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u3
         .filter(|g| g.visible)
         .filter_map(|g| {
             let px = sphere_point_px(radius_mm, &plane, &camera, g.w)?;
-            Some((g.p, g.relative_intensity.unwrap_or(1.0), [px[0] + sil.axis_u_px, px[1] + sil.centre_v_px]))
+            Some((
+                g.p,
+                g.relative_intensity.unwrap_or(1.0),
+                [px[0] + sil.axis_u_px, px[1] + sil.centre_v_px],
+            ))
         })
         .collect()
 }
 
 /// Orders for `spots` (brightest first): the brightest spot takes the brightest prediction
 /// within 35 % of the radius, the others the nearest free prediction within 12 %.
-fn attribute(spots: &[Spot], predicted: &[(u32, f64, [f64; 2])], sil: Option<&Silhouette>) -> Vec<Option<u32>> {
+fn attribute(
+    spots: &[Spot],
+    predicted: &[(u32, f64, [f64; 2])],
+    sil: Option<&Silhouette>,
+) -> Vec<Option<u32>> {
     let radius = sil.map_or(100.0, |s| 0.25 * (s.width_px + s.height_px));
     let mut taken = vec![false; predicted.len()];
     let dist = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);

@@ -23,12 +23,12 @@
 //!   error and the other frames go on).
 
 pub mod contour;
-pub mod spots;
 mod frame;
 mod sequence;
 mod shape;
+pub mod spots;
 
 pub use frame::{
     measure_frame, CorrectionMatrix, FrameMeasurement, MeasureSetup, MeasuredPoint, ShapeEstimate,
 };
-pub use sequence::{list_frames, measure_recording, MeasureReport, CSV_FILE};
+pub use sequence::{frames_json, list_frames, measure_recording, MeasureReport, CSV_FILE};

@@ -29,12 +29,17 @@ pub(super) fn estimate(
         .enumerate()
         .filter_map(|(i, l)| {
             let d = *delta.get(&l.name)?;
-            let p = points.iter().find(|p| p.light == l.name && p.p == Some(0))?;
+            let p = points
+                .iter()
+                .find(|p| p.light == l.name && p.p == Some(0))?;
             Some((i, d, p.sensor_px[1] - sil.centre_v_px))
         })
         .collect();
     if data.len() < 2 {
-        return Err(format!("{} lateral glare point(s) with Δ; the inverse needs two", data.len()));
+        return Err(format!(
+            "{} lateral glare point(s) with Δ; the inverse needs two",
+            data.len()
+        ));
     }
     let radius = 0.5 * sil.height_px / setup.px_per_mm;
     let forward = |a: f64, phi: f64| -> Option<Vec<f64>> {
@@ -49,7 +54,12 @@ pub(super) fn estimate(
         Some(out)
     };
     let measured: Vec<f64> = data.iter().flat_map(|&(_, d, h)| [d, h]).collect();
-    let misfit = |pred: &[f64]| pred.iter().zip(&measured).map(|(p, m)| (p - m).powi(2)).sum::<f64>();
+    let misfit = |pred: &[f64]| {
+        pred.iter()
+            .zip(&measured)
+            .map(|(p, m)| (p - m).powi(2))
+            .sum::<f64>()
+    };
     let mut best = (f64::MAX, 1.0, 0.0);
     for ia in 0..=20 {
         let a = 1.0 + 0.05 * ia as f64;
@@ -69,12 +79,19 @@ pub(super) fn estimate(
         let (ha, hp) = (1e-5, 1e-4);
         let pa = forward(a + ha, phi)?;
         let pp = forward(a, phi + hp)?;
-        let j = (0..p.len()).map(|k| [(pa[k] - p[k]) / ha, (pp[k] - p[k]) / hp]).collect();
+        let j = (0..p.len())
+            .map(|k| [(pa[k] - p[k]) / ha, (pp[k] - p[k]) / hp])
+            .collect();
         Some((p, j))
     };
     for _ in 0..30 {
-        let Some((p, j)) = jacobian(a, phi) else { break };
-        let (mut n, mut g) = (nalgebra::Matrix2::<f64>::zeros(), nalgebra::Vector2::<f64>::zeros());
+        let Some((p, j)) = jacobian(a, phi) else {
+            break;
+        };
+        let (mut n, mut g) = (
+            nalgebra::Matrix2::<f64>::zeros(),
+            nalgebra::Vector2::<f64>::zeros(),
+        );
         for (row, (pk, mk)) in j.iter().zip(p.iter().zip(&measured)) {
             let v = nalgebra::Vector2::new(row[0], row[1]);
             n += v * v.transpose();

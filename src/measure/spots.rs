@@ -4,11 +4,11 @@
 use crate::render::Raster;
 
 /// One detected spot.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Spot {
-    /// Sensor position (u, v), px: centroid of the spot's pixels above 10 % of its peak.
+    /// Sensor position (u, v), px: centroid weighted by the counts above 10 % of its peak.
     pub sensor_px: [f64; 2],
-    /// Sum of the corrected counts over the spot.
+    /// Sum of the corrected counts of the pixels above 10 % of its peak.
     pub intensity: f64,
     /// Highest corrected count.
     pub peak: f64,
@@ -56,7 +56,7 @@ pub fn find_spots(
         .map(|i| plane[i] as f64)
         .fold(0.0f64, f64::max);
     let threshold = (k_sigma * sigma).max(fraction * max);
-    if !(max > threshold) {
+    if max.is_nan() || max <= threshold {
         return Vec::new();
     }
     let mut label = vec![u32::MAX; w * h];
@@ -99,7 +99,8 @@ pub fn find_spots(
             let total = m.intensity + s.intensity;
             if total > 0.0 {
                 for k in 0..2 {
-                    m.sensor_px[k] = (m.sensor_px[k] * m.intensity + s.sensor_px[k] * s.intensity) / total;
+                    m.sensor_px[k] =
+                        (m.sensor_px[k] * m.intensity + s.sensor_px[k] * s.intensity) / total;
                 }
             }
             m.intensity = total;
@@ -116,7 +117,10 @@ pub fn find_spots(
 fn measure_spot(plane: &[f32], raster: &Raster, members: &[usize], clipped: &[bool]) -> Spot {
     let w = raster.width as usize;
     let h = raster.height as usize;
-    let peak = members.iter().map(|&i| plane[i] as f64).fold(f64::MIN, f64::max);
+    let peak = members
+        .iter()
+        .map(|&i| plane[i] as f64)
+        .fold(f64::MIN, f64::max);
     let (mut c0, mut c1, mut r0, mut r1) = (usize::MAX, 0, usize::MAX, 0);
     for &i in members {
         let (c, r) = (i % w, i / w);
@@ -128,24 +132,30 @@ fn measure_spot(plane: &[f32], raster: &Raster, members: &[usize], clipped: &[bo
     let (c0, c1) = (c0.saturating_sub(2), (c1 + 2).min(w - 1));
     let (r0, r1) = (r0.saturating_sub(2), (r1 + 2).min(h - 1));
     let floor = 0.1 * peak;
-    let (mut sx, mut sy, mut sw, mut clip) = (0.0, 0.0, 0.0, false);
+    let (mut sx, mut sy, mut sw, mut si, mut clip) = (0.0, 0.0, 0.0, 0.0, false);
     for r in r0..=r1 {
         for c in c0..=c1 {
             let i = r * w + c;
             let v = plane[i] as f64;
+            // weights above the floor: no step at the cut that biases the centroid
             if v >= floor {
-                sx += v * (c as f64 + 0.5);
-                sy += v * (r as f64 + 0.5);
-                sw += v;
+                let wt = v - floor;
+                sx += wt * (c as f64 + 0.5);
+                sy += wt * (r as f64 + 0.5);
+                sw += wt;
+                si += v;
                 clip |= clipped[i];
             }
         }
     }
-    let xy = if sw > 0.0 { [sx / sw, sy / sw] } else { [0.0, 0.0] };
-    let intensity: f64 = members.iter().map(|&i| plane[i] as f64).sum();
+    let xy = if sw > 0.0 {
+        [sx / sw, sy / sw]
+    } else {
+        [0.0, 0.0]
+    };
     Spot {
         sensor_px: raster.uv_of_xy(xy),
-        intensity: intensity.max(sw),
+        intensity: si,
         peak,
         pixels: members.len(),
         clipped: clip,
@@ -176,8 +186,13 @@ mod tests {
         let spots = find_spots(&plane, &raster, None, &clipped, 6.0, 0.02, 3.0);
         assert_eq!(spots.len(), 1);
         let s = &spots[0];
-        assert!((s.sensor_px[0] - u0).abs() < 0.02 && (s.sensor_px[1] - v0).abs() < 0.02, "{s:?}");
+        assert!(
+            (s.sensor_px[0] - u0).abs() < 0.02 && (s.sensor_px[1] - v0).abs() < 0.02,
+            "{s:?}"
+        );
         assert!(!s.clipped);
-        assert!(find_spots(&vec![0.0; 64 * 48], &raster, None, &clipped, 6.0, 0.02, 3.0).is_empty());
+        assert!(
+            find_spots(&vec![0.0; 64 * 48], &raster, None, &clipped, 6.0, 0.02, 3.0).is_empty()
+        );
     }
 }

@@ -173,11 +173,17 @@ fn splat_transmitted(
         }
         // where the ray's line crosses the focus plane x = 0
         let p = exit - out * (exit.x / out.x);
-        Some(([p.y * raster.px_per_mm, p.z * raster.px_per_mm], t_in * t_out))
+        Some((
+            [p.y * raster.px_per_mm, p.z * raster.px_per_mm],
+            t_in * t_out,
+        ))
     };
     // coarse pass: which entry region sends light into the pupil
     let coarse = 1.0 * mm_per_px;
-    let (ny, nz) = ((2.0 * hy / coarse).ceil() as i64, (2.0 * hz / coarse).ceil() as i64);
+    let (ny, nz) = (
+        (2.0 * hy / coarse).ceil() as i64,
+        (2.0 * hz / coarse).ceil() as i64,
+    );
     let hits: Vec<(f64, f64)> = (0..nz)
         .into_par_iter()
         .flat_map_iter(|j| {
@@ -204,7 +210,10 @@ fn splat_transmitted(
     // fine pass: 8 × 8 rays per pixel of entry area, each carrying 1/64 of a background pixel
     let fine = mm_per_px / 8.0;
     let weight = 1.0 / 64.0;
-    let (ny, nz) = (((y1 - y0) / fine).ceil() as i64, ((z1 - z0) / fine).ceil() as i64);
+    let (ny, nz) = (
+        ((y1 - y0) / fine).ceil() as i64,
+        ((z1 - z0) / fine).ceil() as i64,
+    );
     let deposits: Vec<([f64; 2], f64)> = (0..nz)
         .into_par_iter()
         .flat_map_iter(|j| {

@@ -28,8 +28,10 @@ impl DropBody {
         let f3 = Vec3::z();
         let r = radius_mm;
         let a1 = aspect * r;
-        let q = f1 * f1.transpose() / (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) / (r * r);
-        let q_inv = f1 * f1.transpose() * (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) * (r * r);
+        let q =
+            f1 * f1.transpose() / (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) / (r * r);
+        let q_inv =
+            f1 * f1.transpose() * (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) * (r * r);
         DropBody {
             q,
             q_inv,
@@ -125,7 +127,9 @@ mod tests {
         assert!((s - Matrix2::identity()).norm() < 1e-12);
         let (t0, t1) = b.intersect(&Vec3::new(-5.0, 0.6, 0.0), &Vec3::x()).unwrap();
         assert!((t0 - 4.2).abs() < 1e-12 && (t1 - 5.8).abs() < 1e-12);
-        assert!(b.intersect(&Vec3::new(-5.0, 1.01, 0.0), &Vec3::x()).is_none());
+        assert!(b
+            .intersect(&Vec3::new(-5.0, 1.01, 0.0), &Vec3::x())
+            .is_none());
     }
 
     #[test]
@@ -147,8 +151,8 @@ mod tests {
     #[test]
     fn reflection_stand_in_obeys_the_law() {
         let b = DropBody::new(1.0, 1.3, 40.0);
-        let light = crate::geometry::LightPosition::new(95.0, 45.0, crate::geometry::Side::Left)
-            .unwrap();
+        let light =
+            crate::geometry::LightPosition::new(95.0, 45.0, crate::geometry::Side::Left).unwrap();
         let d = light.propagation();
         let pinhole = Vec3::new(119.2, 0.0, 0.0);
         let x = b.reflection_point_stand_in(&d, &pinhole).unwrap();

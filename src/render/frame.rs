@@ -76,12 +76,12 @@ impl RenderSettings {
     }
 }
 
-/// The lights → channels mixing: names, raw and normalised transfer matrix, relative gains.
+/// The lights → channels mixing: names, normalised transfer matrix, relative gains (the raw
+/// matrix is kept in `json`).
 #[derive(Debug, Clone)]
 struct Mixing {
     lights: Vec<String>,
     channels: Vec<String>,
-    raw: Vec<Vec<f64>>,
     normalized: Vec<Vec<f64>>,
     /// max_k t_ki / max_k t_kb per light (b = the backlight, the last light).
     gain: Vec<f64>,
@@ -89,12 +89,17 @@ struct Mixing {
 }
 
 impl Mixing {
-    fn from_raw(lights: Vec<String>, channels: Vec<String>, raw: Vec<Vec<f64>>, source: Value) -> Result<Self> {
+    fn from_raw(
+        lights: Vec<String>,
+        channels: Vec<String>,
+        raw: Vec<Vec<f64>>,
+        source: Value,
+    ) -> Result<Self> {
         let n = lights.len();
         let col_max: Vec<f64> = (0..n)
             .map(|i| raw.iter().map(|row| row[i]).fold(0.0f64, f64::max))
             .collect();
-        if let Some(i) = col_max.iter().position(|&m| !(m > 0.0)) {
+        if let Some(i) = col_max.iter().position(|&m| m.is_nan() || m <= 0.0) {
             return Err(GlareError::invalid(
                 format!("transfer matrix column {}", lights[i]),
                 col_max[i],
@@ -119,7 +124,6 @@ impl Mixing {
         Ok(Mixing {
             lights,
             channels,
-            raw,
             normalized,
             gain,
             json,
@@ -154,6 +158,12 @@ impl Mixing {
             json!("stand-in: Ohno LED models through Gaussian R/G/B curves (610/535/465 nm)"),
         )
     }
+}
+
+/// The transfer matrix (matrix-file JSON) the renderer mixes `scene`'s lights with, and the
+/// default of `glare measure`.
+pub fn scene_transfer_matrix(scene: &Scene) -> Result<Value> {
+    Ok(Mixing::asc_stand_in(scene)?.json)
 }
 
 /// Per-light optical constants, resolved once for a scene.
@@ -215,7 +225,11 @@ impl Renderer {
             height,
             px_per_mm: camera.pixels_per_mm(),
         };
-        let media = Media::resolve(&scene.droplet.medium, &scene.surrounding, &[scene.temperature_c])?;
+        let media = Media::resolve(
+            &scene.droplet.medium,
+            &scene.surrounding,
+            &[scene.temperature_c],
+        )?;
         let optics = |name: &str, nm: f64| -> Result<LightOptics> {
             let rel = media.relative_index(scene.temperature_c, nm)?;
             Ok(LightOptics {
@@ -296,7 +310,10 @@ impl Renderer {
             return Ok(img.clone());
         }
         let img = Arc::new(make()?);
-        self.images.lock().map_err(poisoned)?.insert(key, img.clone());
+        self.images
+            .lock()
+            .map_err(poisoned)?
+            .insert(key, img.clone());
         Ok(img)
     }
 
@@ -330,7 +347,11 @@ impl Renderer {
             ..GoOptions::default()
         };
         for (optics, (name, position)) in self.lateral.iter().zip(&params.lights) {
-            let x = size_parameter(params.diameter_mm, optics.wavelength_nm, optics.n_surrounding)?;
+            let x = size_parameter(
+                params.diameter_mm,
+                optics.wavelength_nm,
+                optics.n_surrounding,
+            )?;
             let light = LateralLight {
                 name: name.clone(),
                 position: *position,
@@ -342,7 +363,10 @@ impl Renderer {
             let plane = position.scattering_plane()?;
             let theta = plane.scattering_angle_rad();
             // widest geometric spread across: 1.15·a·β·|cot Θ|, × A² for the ellipsoid's radii
-            let h_max = 1.15 * radius * params.aspect.powi(2) * self.half_aperture_rad
+            let h_max = 1.15
+                * radius
+                * params.aspect.powi(2)
+                * self.half_aperture_rad
                 * (1.0 / theta.tan()).abs();
             let cross = self.cross_profile(optics.wavelength_nm, h_max)?;
             let cross = cross.as_ref();
@@ -355,10 +379,8 @@ impl Renderer {
                 u64::from(sphere),
             ];
             let power;
-            let t0 = Instant::now();
             if sphere {
                 let line = sphere_line(radius, &light, &lens, radius_px)?;
-                eprintln!("DBG sphere_line {:.3}s pts {}", t0.elapsed().as_secs_f64(), line.image.quadrature_points);
                 line.profile
                     .render(cross, &raster, self.settings.supersampling, &mut buffer);
                 power = line.profile.power_mm2();
@@ -381,11 +403,16 @@ impl Renderer {
                     }
                 }
             } else {
-                let image = self.cached_image(key, || reflection_image(&light, &lens, radius_px))?;
+                let image =
+                    self.cached_image(key, || reflection_image(&light, &lens, radius_px))?;
                 power = match ellipsoid_spot(&body, &light, &lens, &image)? {
                     Some(spot) => {
-                        spot.profile
-                            .render(cross, &raster, self.settings.supersampling, &mut buffer);
+                        spot.profile.render(
+                            cross,
+                            &raster,
+                            self.settings.supersampling,
+                            &mut buffer,
+                        );
                         points.push(TruthGlarePoint {
                             light: name.clone(),
                             p: 0,
@@ -427,9 +454,7 @@ impl Renderer {
             pupil_radius_mm: self.camera.distance_mm * self.half_aperture_rad.tan(),
             divergence_rad: deg_to_rad(self.settings.backlight_divergence_deg),
         };
-        let t0 = Instant::now();
         let spot = render_backlight(&body, &setup, &raster, &mut back);
-        eprintln!("DBG backlight {:.3}s", t0.elapsed().as_secs_f64());
         if let Some(c) = spot.centre_px {
             points.push(TruthGlarePoint {
                 light: self.backlight.name.clone(),
@@ -452,9 +477,7 @@ impl Renderer {
         transport.push(back);
 
         // colour and sensor
-        let t0 = Instant::now();
         let (rgb, clipped) = self.expose(&transport, index);
-        eprintln!("DBG expose {:.3}s", t0.elapsed().as_secs_f64());
 
         // truth: contour and Δ
         let s = body.silhouette();
@@ -464,7 +487,10 @@ impl Renderer {
             .map(|k| {
                 let t = deg_to_rad(k as f64);
                 // the ellipse pᵀSp = 1 as p = L·(cos t, sin t) with L Lᵀ = S⁻¹
-                let l = inv.cholesky().map(|c| c.l()).unwrap_or_else(nalgebra::Matrix2::identity);
+                let l = inv
+                    .cholesky()
+                    .map(|c| c.l())
+                    .unwrap_or_else(nalgebra::Matrix2::identity);
                 let p = l * nalgebra::Vector2::new(t.cos(), t.sin());
                 [p.x * px, p.y * px]
             })
@@ -554,7 +580,12 @@ impl Renderer {
             .mixing
             .normalized
             .iter()
-            .map(|row| row.iter().zip(&self.mixing.gain).map(|(t, g)| scale * t * g).collect())
+            .map(|row| {
+                row.iter()
+                    .zip(&self.mixing.gain)
+                    .map(|(t, g)| scale * t * g)
+                    .collect()
+            })
             .collect();
         let seed = self.frame_seed(index);
         let mut rgb = vec![0u16; width * self.raster.height as usize * channels];
@@ -578,7 +609,13 @@ impl Renderer {
             });
         let sat = sensor.saturated_value();
         let clipped = (0..channels)
-            .map(|k| rgb.iter().skip(k).step_by(channels).filter(|&&v| v >= sat).count())
+            .map(|k| {
+                rgb.iter()
+                    .skip(k)
+                    .step_by(channels)
+                    .filter(|&&v| v >= sat)
+                    .count()
+            })
             .collect();
         (rgb, clipped)
     }

@@ -99,13 +99,8 @@ impl LineProfile {
         let [eu, ev] = self.trace;
         let (ou, ov) = (self.origin_mm[0] * px, self.origin_mm[1] * px);
         // bounding box of the band in pixels
-        let corners = [
-            (s0, -reach),
-            (s0, reach),
-            (s1, -reach),
-            (s1, reach),
-        ]
-        .map(|(s, t)| (ou + (s * eu - t * ev) * px, ov + (s * ev + t * eu) * px));
+        let corners = [(s0, -reach), (s0, reach), (s1, -reach), (s1, reach)]
+            .map(|(s, t)| (ou + (s * eu - t * ev) * px, ov + (s * ev + t * eu) * px));
         let (umin, umax, vmin, vmax) = corners.iter().fold(
             (f64::MAX, f64::MIN, f64::MAX, f64::MIN),
             |(a, b, c, d), &(u, v)| (a.min(u), b.max(u), c.min(v), d.max(v)),
@@ -121,29 +116,36 @@ impl LineProfile {
         let width = raster.width as usize;
         let inv = 1.0 / (ss * ss) as f64;
         let rows = &mut plane[r0 as usize * width..(r1 as usize + 1) * width];
-        rows.par_chunks_mut(width).enumerate().for_each(|(k, line)| {
-            let row = r0 as usize + k;
-            for col in c0 as usize..=c1 as usize {
-                let (uc, vc) = raster.centre_uv(col, row);
-                let mut sum = 0.0;
-                for i in 0..ss {
-                    for j in 0..ss {
-                        let u = uc + (i as f64 + 0.5) / ss as f64 - 0.5;
-                        let v = vc + (j as f64 + 0.5) / ss as f64 - 0.5;
-                        let (du, dv) = ((u - ou) / px, (v - ov) / px);
-                        let s = du * eu + dv * ev;
-                        let t = -du * ev + dv * eu;
-                        if let Some((density, half)) = self.sample(s) {
-                            if t.abs() <= cross.reach(half) {
-                                sum += density * cross.at(t, half);
+        rows.par_chunks_mut(width)
+            .enumerate()
+            .for_each(|(k, line)| {
+                let row = r0 as usize + k;
+                for (col, out) in line
+                    .iter_mut()
+                    .enumerate()
+                    .take(c1 as usize + 1)
+                    .skip(c0 as usize)
+                {
+                    let (uc, vc) = raster.centre_uv(col, row);
+                    let mut sum = 0.0;
+                    for i in 0..ss {
+                        for j in 0..ss {
+                            let u = uc + (i as f64 + 0.5) / ss as f64 - 0.5;
+                            let v = vc + (j as f64 + 0.5) / ss as f64 - 0.5;
+                            let (du, dv) = ((u - ou) / px, (v - ov) / px);
+                            let s = du * eu + dv * ev;
+                            let t = -du * ev + dv * eu;
+                            if let Some((density, half)) = self.sample(s) {
+                                if t.abs() <= cross.reach(half) {
+                                    sum += density * cross.at(t, half);
+                                }
                             }
                         }
                     }
+                    // irradiance relative to E_b, averaged over the pixel
+                    *out += (sum * inv) as f32;
                 }
-                // irradiance relative to E_b, averaged over the pixel
-                line[col] += (sum * inv) as f32;
-            }
-        });
+            });
     }
 }
 
@@ -219,7 +221,7 @@ pub fn sphere_profile(
     let beta = lens.half_aperture_rad;
     let cot = 1.0 / plane.scattering_angle_rad().tan();
     let s: Vec<f64> = image
-        .w
+        .w()
         .iter()
         .map(|&w| {
             let ex = (1.0 - w * w).max(0.0).sqrt();
@@ -231,12 +233,12 @@ pub fn sphere_profile(
     let density = (0..n)
         .map(|i| {
             let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
-            let dw_ds = (image.w[hi] - image.w[lo]) / (s[hi] - s[lo]);
-            scale * image.intensity[i] * dw_ds
+            let dw_ds = (image.w()[hi] - image.w()[lo]) / (s[hi] - s[lo]);
+            scale * image.intensity()[i] * dw_ds
         })
         .collect();
     let half_width = image
-        .w
+        .w()
         .iter()
         .map(|&w| a * beta * (w * cot).abs())
         .collect();
@@ -277,12 +279,20 @@ pub struct EllipsoidSpot {
 
 /// The reflection point of `light` on `body`: the ellipsoid module's solver once it is on main;
 /// until then the renderer's own fixed-point stand-in ([`DropBody::reflection_point_stand_in`]).
-pub fn reflection_point(body: &DropBody, light: &LightPosition, camera: &PinholeCamera) -> Option<Vec3> {
+pub fn reflection_point(
+    body: &DropBody,
+    light: &LightPosition,
+    camera: &PinholeCamera,
+) -> Option<Vec3> {
     body.reflection_point_stand_in(&light.propagation(), &camera.pinhole_mm())
 }
 
 /// The image of the external reflection of the equivalent sphere, reusable across shapes.
-pub fn reflection_image(light: &LateralLight, lens: &LensGeometry, radius_px: f64) -> Result<GlareImage> {
+pub fn reflection_image(
+    light: &LateralLight,
+    lens: &LensGeometry,
+    radius_px: f64,
+) -> Result<GlareImage> {
     let plane = light.position.scattering_plane()?;
     let theta = plane.scattering_angle_rad();
     let w0 = (0.5 * theta).cos();
@@ -294,7 +304,9 @@ pub fn reflection_image(light: &LateralLight, lens: &LensGeometry, radius_px: f6
         rad_to_deg(theta),
         Lens::HalfAngleDeg(rad_to_deg(lens.half_aperture_rad)),
     );
-    setup.w = (0..=n).map(|k| w0 - half + 2.0 * half * k as f64 / n as f64).collect();
+    setup.w = (0..=n)
+        .map(|k| w0 - half + 2.0 * half * k as f64 / n as f64)
+        .collect();
     setup.tolerance = IMAGE_TOLERANCE;
     let mie = MieAmplitudes::new(light.x, Complex64::new(light.m, 0.0), TERM_RULE)?;
     let source = DebyeAmplitudes::new(mie.coefficients(), Component::ExternalReflection)?;
@@ -323,7 +335,8 @@ pub fn ellipsoid_spot(
     let reflectance = 0.5 * (fresnel.reflectance_par + fresnel.reflectance_perp);
     let radii_product = 1.0 / body.gaussian_curvature(&x);
     let beta = lens.half_aperture_rad;
-    let power = light.irradiance * std::f64::consts::PI * beta * beta * reflectance * radii_product / 4.0;
+    let power =
+        light.irradiance * std::f64::consts::PI * beta * beta * reflectance * radii_product / 4.0;
     // tangent along the scattering plane and across it, at the reflection point
     let b = plane.across();
     let along = (b - n * b.dot(&n)).try_normalize(1e-12).unwrap_or(b);
@@ -335,17 +348,27 @@ pub fn ellipsoid_spot(
     let persp = l / (l - x.x);
     let theta = plane.scattering_angle_rad();
     let w0 = (0.5 * theta).cos();
-    let s_mm: Vec<f64> = image.w.iter().map(|&w| (w - w0) * r_along * persp).collect();
+    let s_mm: Vec<f64> = image
+        .w()
+        .iter()
+        .map(|&w| (w - w0) * r_along * persp)
+        .collect();
     let total: f64 = image
-        .w
+        .w()
         .windows(2)
-        .zip(image.intensity.windows(2))
+        .zip(image.intensity().windows(2))
         .map(|(w, i)| 0.5 * (w[1] - w[0]) * (i[0] + i[1]))
         .sum();
     let density_mm: Vec<f64> = image
-        .intensity
+        .intensity()
         .iter()
-        .map(|&i| if total > 0.0 { power * i / total / (r_along * persp) } else { 0.0 })
+        .map(|&i| {
+            if total > 0.0 {
+                power * i / total / (r_along * persp)
+            } else {
+                0.0
+            }
+        })
         .collect();
     let h = a * beta * (w0 / theta.tan()).abs() * (r_perp / a);
     let px = lens.camera.pixels_per_mm();
@@ -354,7 +377,7 @@ pub fn ellipsoid_spot(
         trace: plane.trace(),
         s_mm,
         density_mm,
-        half_width_mm: vec![h; image.w.len()],
+        half_width_mm: vec![h; image.w().len()],
     };
     Ok(Some(EllipsoidSpot {
         profile,

@@ -27,18 +27,20 @@ pub mod backlight;
 pub mod body;
 pub mod lateral;
 
+mod frame;
+pub mod io;
 pub mod noise;
 pub mod optics;
 pub mod preview;
-pub mod io;
-mod frame;
-mod sequence;
 mod schedule;
+mod sequence;
 mod truth;
 
-pub use frame::{frame_stem, render_frame, RenderSettings, Renderer, RenderedFrame};
-pub use sequence::{render_sequence, FrameOutcome, SequenceReport};
+pub use frame::{
+    frame_stem, render_frame, scene_transfer_matrix, RenderSettings, RenderedFrame, Renderer,
+};
 pub use schedule::{FrameParams, Schedule, ScheduleValue};
+pub use sequence::{render_sequence, FrameOutcome, SequenceReport};
 pub use truth::{FrameTruth, TruthGlarePoint};
 
 /// The sensor raster: frame size and the object-plane scale.

@@ -84,7 +84,7 @@ impl Rng {
     /// A Poisson variate of mean `mu` ≥ 0: multiplication of uniforms (Knuth) below 10, PTRS
     /// transformed rejection with squeeze above (Hörmann 1993, Insurance: Math. Econ. 12, 39).
     pub fn poisson(&mut self, mu: f64) -> f64 {
-        if !(mu > 0.0) {
+        if mu.is_nan() || mu <= 0.0 {
             return 0.0;
         }
         if mu < 10.0 {
@@ -200,7 +200,11 @@ impl SensorModel {
         } else {
             mean_e.max(0.0)
         };
-        e = e.min(self.full_well_e);
+        // a full well reads full scale (the ADC's range ends at the full well), whatever the
+        // read noise: clipped pixels have one stored value, as in the paper's Fig. 7
+        if e >= self.full_well_e {
+            return u16::MAX;
+        }
         if self.read_noise_e > 0.0 {
             e += self.read_noise_e * rng.normal();
         }
@@ -236,8 +240,14 @@ mod tests {
             let s: Vec<f64> = (0..n).map(|_| rng.poisson(mu)).collect();
             let (m, v) = moments(&s);
             // standard errors: mean √(μ/n), variance ≈ μ√(2/n)
-            assert!((m - mu).abs() < 5.0 * (mu / n as f64).sqrt(), "μ={mu} mean {m}");
-            assert!((v - mu).abs() < 6.0 * mu * (2.0 / n as f64).sqrt() + 0.01, "μ={mu} var {v}");
+            assert!(
+                (m - mu).abs() < 5.0 * (mu / n as f64).sqrt(),
+                "μ={mu} mean {m}"
+            );
+            assert!(
+                (v - mu).abs() < 6.0 * mu * (2.0 / n as f64).sqrt() + 0.01,
+                "μ={mu} var {v}"
+            );
             assert!(s.iter().all(|&k| k >= 0.0 && k.fract() == 0.0));
         }
         // P(0) for μ = 12 against e^{-μ}·μ^k/k! at k = 12
@@ -245,7 +255,10 @@ mod tests {
         let n = 400_000;
         let hits = (0..n).filter(|_| rng.poisson(mu) == 12.0).count() as f64 / n as f64;
         let expect = (-mu + 12.0 * f64::ln(mu) - ln_factorial(12.0)).exp();
-        assert!((hits - expect).abs() < 5.0 * (expect / n as f64).sqrt(), "{hits} {expect}");
+        assert!(
+            (hits - expect).abs() < 5.0 * (expect / n as f64).sqrt(),
+            "{hits} {expect}"
+        );
     }
 
     #[test]
@@ -256,8 +269,14 @@ mod tests {
         assert!(m.abs() < 0.01 && (v - 1.0).abs() < 0.015, "{m} {v}");
         let a: Vec<u64> = (0..5).map(|_| Rng::from_keys(&[1, 2]).next_u64()).collect();
         assert!(a.iter().all(|&x| x == a[0]));
-        assert_ne!(Rng::from_keys(&[1, 2]).next_u64(), Rng::from_keys(&[2, 1]).next_u64());
-        assert_ne!(Rng::from_keys(&[1, 2]).next_u64(), Rng::from_keys(&[1, 3]).next_u64());
+        assert_ne!(
+            Rng::from_keys(&[1, 2]).next_u64(),
+            Rng::from_keys(&[2, 1]).next_u64()
+        );
+        assert_ne!(
+            Rng::from_keys(&[1, 2]).next_u64(),
+            Rng::from_keys(&[1, 3]).next_u64()
+        );
     }
 
     #[test]
@@ -265,7 +284,10 @@ mod tests {
         let mut s = 0.0;
         for k in 1..200 {
             s += f64::ln(k as f64);
-            assert!((ln_factorial(k as f64) - s).abs() < 1e-10 * s.max(1.0), "{k}");
+            assert!(
+                (ln_factorial(k as f64) - s).abs() < 1e-10 * s.max(1.0),
+                "{k}"
+            );
         }
     }
 
@@ -293,6 +315,11 @@ mod tests {
         let expect = mean + sensor.read_noise_e.powi(2) + q * q / 12.0;
         assert!((m - mean).abs() < 2.0, "{m}");
         assert!((v / expect - 1.0).abs() < 0.03, "{v} vs {expect}");
-        assert!(SensorModel { adc_bits: 20, ..sensor }.validate().is_err());
+        assert!(SensorModel {
+            adc_bits: 20,
+            ..sensor
+        }
+        .validate()
+        .is_err());
     }
 }

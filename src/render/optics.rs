@@ -51,7 +51,8 @@ pub fn coherent_edge(d: f64, na: f64, lambda_mm: f64) -> f64 {
 /// Incoherent line-spread function of an aberration-free circular pupil: the 1D Fourier
 /// transform of its MTF, `LSF(t) = 2∫₀^{ν_c} MTF(ν/ν_c) cos(2πνt) dν`, MTF(s) = (2/π)(acos s −
 /// s√(1−s²)), ν_c = 2 NA/λ (Goodman §6.3). Tabulated on |t| ≤ 10/ν_c and renormalised to unit
-/// area there (the tail beyond holds < 0.3 %).
+/// area there: the MTF's kink at ν = 0 (slope −4/π per ν_c) makes LSF ≈ 2/(π³ν_c t²) far out, so
+/// the tail beyond holds 4/(10π³) = 1.29 %, which the renormalisation keeps in the core.
 #[derive(Debug, Clone)]
 pub struct LineSpread {
     step: f64,
@@ -204,9 +205,13 @@ mod tests {
             (5.0, 1.549_931_244_944_674),
             (10.0, 1.658_347_594_218_874),
             (20.0, 1.548_241_701_043_439_8),
-            (25.0, 1.531_333_246_337_135),
+            (25.0, 1.531_482_550_999_96), // mpmath.si
         ] {
-            assert!((sine_integral(x) - si).abs() < 2e-8, "Si({x}) = {}", sine_integral(x));
+            assert!(
+                (sine_integral(x) - si).abs() < 2e-8,
+                "Si({x}) = {}",
+                sine_integral(x)
+            );
             assert!((sine_integral(-x) + si).abs() < 2e-8);
         }
         assert!((sine_integral(1e6) - 0.5 * PI).abs() < 2e-6);
@@ -217,11 +222,12 @@ mod tests {
     fn edge_is_a_quarter_at_the_geometric_edge_and_one_far_out() {
         let (na, lambda) = (0.0628, 455e-6);
         assert!((coherent_edge(0.0, na, lambda) - 0.25).abs() < 1e-12);
-        assert!((coherent_edge(0.2, na, lambda) - 1.0).abs() < 1e-3);
+        // the ringing decays as 1/(π k d): 2·|cos(kd)|/(π kd) < 4e-4 at d = 2 mm
+        assert!((coherent_edge(2.0, na, lambda) - 1.0).abs() < 4e-4);
         assert!(coherent_edge(-0.2, na, lambda) < 1e-5);
-        // the first overshoot of the coherent step: (½ + Si(π)/π)² = 1.3932
+        // the first overshoot of the coherent step at k d = π: (½ + Si(π)/π)² = 1.186988 (mpmath)
         let d = lambda / (2.0 * na);
-        assert!((coherent_edge(d, na, lambda) - 1.393_2).abs() < 1e-3);
+        assert!((coherent_edge(d, na, lambda) - 1.186_988).abs() < 1e-5);
     }
 
     #[test]
@@ -233,10 +239,16 @@ mod tests {
             .map(|i| lsf.at(-r + (i as f64 + 0.5) * 2.0 * r / n as f64) * 2.0 * r / n as f64)
             .sum();
         assert!((area - 1.0).abs() < 2e-3, "{area}");
-        // LSF(0) = 2∫MTF = ν_c · 2·(16/(3π²))·... : check against direct quadrature of MTF
+        // LSF(0) = 2ν_c ∫₀¹ MTF(s) ds = 2ν_c · 4/(3π), raised by the renormalisation that keeps
+        // the 1/t² tail beyond 10/ν_c (a fraction 4/(10π³)) in the table
         let nu_c = lsf.cutoff_per_mm;
-        let direct = 2.0 * nu_c * 0.424_413; // ∫₀¹ MTF(s) ds = 4/(3π)
-        assert!((lsf.at(0.0) / direct - 1.0).abs() < 5e-3, "{} {direct}", lsf.at(0.0));
+        let direct = 2.0 * nu_c * 4.0 / (3.0 * PI);
+        let kept = 1.0 - 4.0 / (10.0 * PI.powi(3));
+        assert!(
+            (lsf.at(0.0) * kept / direct - 1.0).abs() < 1e-3,
+            "{} {direct}",
+            lsf.at(0.0)
+        );
         let cp = CrossProfile::new(lsf.clone(), 0.05);
         for h in [0.0, 0.003, 0.02, 0.049] {
             let reach = cp.reach(h);

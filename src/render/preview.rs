@@ -7,7 +7,9 @@ use crate::error::{GlareError, Result};
 pub fn rgb8(width: u32, height: u32, rgb16: &[u16], gain: f64) -> Result<image::RgbImage> {
     let data: Vec<u8> = rgb16
         .iter()
-        .map(|&v| (((v as f64 / 65535.0 * gain).clamp(0.0, 1.0)).powf(1.0 / 2.2) * 255.0).round() as u8)
+        .map(|&v| {
+            (((v as f64 / 65535.0 * gain).clamp(0.0, 1.0)).powf(1.0 / 2.2) * 255.0).round() as u8
+        })
         .collect();
     image::RgbImage::from_raw(width, height, data)
         .ok_or_else(|| GlareError::invalid("frame data", rgb16.len(), "width × height × 3 samples"))
@@ -19,7 +21,8 @@ pub fn gray8(width: u32, height: u32, plane: &[f32], lo: f64, hi: f64) -> Result
     let data: Vec<u8> = plane
         .iter()
         .flat_map(|&v| {
-            let g = (((v as f64 - lo) / span).clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8;
+            let g =
+                (((v as f64 - lo) / span).clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0).round() as u8;
             [g, g, g]
         })
         .collect();

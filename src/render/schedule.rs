@@ -200,8 +200,13 @@ mod tests {
         assert_eq!(s.at(4, 5), 180.0);
         assert_eq!(s.at(2, 5), 90.0);
         assert_eq!(s.at(0, 1), 0.0);
-        let msg = ScheduleValue::parse("--aspect", "big").unwrap_err().to_string();
-        assert!(msg.contains("--aspect") && msg.contains("START:STOP"), "{msg}");
+        let msg = ScheduleValue::parse("--aspect", "big")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("--aspect") && msg.contains("START:STOP"),
+            "{msg}"
+        );
         let scene = Scene::paper_rig();
         let schedule = Schedule {
             frames: 3,
@@ -226,6 +231,10 @@ mod tests {
             azimuth_deg: vec![("violet".into(), ScheduleValue::Constant(90.0))],
             ..Default::default()
         };
-        assert!(bad.frames(&scene).unwrap_err().to_string().contains("violet"));
+        assert!(bad
+            .frames(&scene)
+            .unwrap_err()
+            .to_string()
+            .contains("violet"));
     }
 }
