@@ -5,8 +5,14 @@ fn main() {
     let gain: f64 = args.get(2).and_then(|g| g.parse().ok()).unwrap_or(1.0);
     let (w, h, rgb) = glare::render::io::read_png_rgb16(path).unwrap();
     let img = glare::render::preview::rgb8(w, h, &rgb, gain).unwrap();
-    let cx: f64 = args.get(3).and_then(|g| g.parse().ok()).unwrap_or(w as f64 / 2.0);
-    let cy: f64 = args.get(4).and_then(|g| g.parse().ok()).unwrap_or(h as f64 / 2.0);
+    let cx: f64 = args
+        .get(3)
+        .and_then(|g| g.parse().ok())
+        .unwrap_or(w as f64 / 2.0);
+    let cy: f64 = args
+        .get(4)
+        .and_then(|g| g.parse().ok())
+        .unwrap_or(h as f64 / 2.0);
     let crop = glare::render::preview::crop_zoom(&img, cx, cy, 128, 3);
     crop.save(path.with_extension("look.png")).unwrap();
 }
