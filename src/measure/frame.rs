@@ -296,15 +296,49 @@ pub fn measure_frame(
     });
     let mut points = Vec::new();
     let mut delta = BTreeMap::new();
+    let found: Vec<Vec<Spot>> = setup
+        .scene
+        .lights
+        .iter()
+        .map(|light| {
+            let plane = &planes[index(&light.name)];
+            find_spots(plane, &raster, region.as_deref(), &clipped, 8.0, 0.03, 3.0)
+        })
+        .collect();
     for (li, light) in setup.scene.lights.iter().enumerate() {
-        let plane = &planes[index(&light.name)];
-        let spots = find_spots(plane, &raster, region.as_deref(), &clipped, 8.0, 0.03, 3.0);
+        if sil.is_none() {
+            break; // no drop, no glare points: the frame is flagged `no_drop`
+        }
+        let predicted = predict(setup, li, sil.as_ref());
+        let mut spots = found[li].clone();
+        let mut attributed = attribute(&spots, &predicted, sil.as_ref());
+        // a clipped pixel's channels no longer obey the transfer matrix, so the correction
+        // leaves a residue of another light's clipped glare point (paper Fig. 7): an
+        // unattributed clipped spot on top of another light's spot is that residue
+        let residue = |k: usize| {
+            attributed[k].is_none()
+                && spots[k].clipped
+                && found.iter().enumerate().any(|(lj, other)| {
+                    lj != li
+                        && other.iter().any(|o| {
+                            (o.sensor_px[0] - spots[k].sensor_px[0])
+                                .hypot(o.sensor_px[1] - spots[k].sensor_px[1])
+                                < 3.0
+                        })
+                })
+        };
+        let keep: Vec<bool> = (0..spots.len()).map(|k| !residue(k)).collect();
+        if keep.iter().any(|k| !k) {
+            flags.push(format!("clipping_crosstalk:{}", light.name));
+            let mut it = keep.iter();
+            spots.retain(|_| *it.next().unwrap_or(&true));
+            let mut it = keep.iter();
+            attributed.retain(|_| *it.next().unwrap_or(&true));
+        }
         if spots.is_empty() {
             flags.push(format!("no_glare_point:{}", light.name));
             continue;
         }
-        let predicted = predict(setup, li, sil.as_ref());
-        let attributed = attribute(&spots, &predicted, sil.as_ref());
         if spots.len() > predicted.len().max(1) {
             flags.push(format!("more_glare_points_than_predicted:{}", light.name));
         }

@@ -18,7 +18,10 @@
 //!   the others the nearest prediction within 12 % of the radius.
 //! - **Flags**: `no_drop`, `drop_cut_by_border`, `no_glare_point:<light>`,
 //!   `clipped_glare_point:<light>`, `more_glare_points_than_predicted:<light>` (a non-convex
-//!   interface, paper section 4.4), `unattributed_glare_point:<light>`, `no_shape` (the inverse
+//!   interface, paper section 4.4), `unattributed_glare_point:<light>`,
+//!   `clipping_crosstalk:<light>` (a clipped glare point of another light left a residue in this
+//!   light's corrected image — clipped pixels break the correction; the residue is dropped),
+//!   `no_shape` (the inverse
 //!   had no two Δ, or failed), `unreadable` (the file could not be read: its row carries the
 //!   error and the other frames go on).
 

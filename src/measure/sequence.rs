@@ -95,6 +95,23 @@ fn stem(p: &Path) -> String {
         .unwrap_or_default()
 }
 
+/// What the measurement of a frame depends on besides the file: the scene, the matrix, the
+/// saturation level and the program version (FNV-1a of their JSON), so that a changed setup
+/// measures the frames again.
+fn setup_key(setup: &MeasureSetup) -> String {
+    let text = json!({
+        "scene": setup.scene,
+        "matrix": setup.matrix.source,
+        "saturation": setup.saturation,
+        "version": env!("CARGO_PKG_VERSION"),
+    })
+    .to_string();
+    let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100_0000_01b3)
+    });
+    format!("{hash:016x}")
+}
+
 /// A fingerprint of an input file (size and modification time) for resuming.
 fn fingerprint(p: &Path) -> String {
     std::fs::metadata(p)
@@ -123,13 +140,14 @@ pub fn measure_recording(
         path: cache.display().to_string(),
         message: e.to_string(),
     })?;
+    let key = setup_key(setup);
     let results: Vec<(FrameMeasurement, bool)> = inputs
         .par_iter()
         .map(|path| {
             let name = stem(path);
             let file = path.display().to_string();
             let cached = cache.join(format!("{name}.json"));
-            let print = fingerprint(path);
+            let print = format!("{}/{key}", fingerprint(path));
             if resume {
                 if let Some(m) = std::fs::read_to_string(&cached)
                     .ok()

@@ -18,15 +18,18 @@ pub struct Spot {
     pub clipped: bool,
 }
 
-/// Robust noise level: 1.4826 × the median absolute deviation of every 7th value.
+/// Robust noise level of every 7th value: the 84th percentile minus the median. For Gaussian
+/// noise that is σ; it stays σ where the sensor clips the noise at black (more than half the
+/// samples 0), where the median absolute deviation collapses to 0.
 pub fn noise_sigma(plane: &[f32]) -> f64 {
     let mut v: Vec<f64> = plane.iter().step_by(7).map(|&x| x as f64).collect();
     if v.is_empty() {
         return 0.0;
     }
     let med = median(&mut v);
-    let mut dev: Vec<f64> = v.iter().map(|x| (x - med).abs()).collect();
-    1.4826 * median(&mut dev)
+    let k = ((v.len() as f64 * 0.8413) as usize).min(v.len() - 1);
+    v.select_nth_unstable_by(k, f64::total_cmp);
+    (v[k] - med).max(0.0)
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -35,7 +38,10 @@ fn median(v: &mut [f64]) -> f64 {
     v[mid]
 }
 
-/// Spots of `plane` inside `region` (None: everywhere): 8-connected pixels ≥ max(`k_sigma`·σ,
+/// Fewest connected pixels above the threshold that make a spot.
+pub const MIN_SPOT_PIXELS: usize = 3;
+
+/// Spots of `plane` inside `region` (None: everywhere): 8-connected groups of ≥ [`MIN_SPOT_PIXELS`] pixels ≥ max(`k_sigma`·σ,
 /// `fraction` × the region's maximum); each spot's centre is the centroid of its pixels and their
 /// 2-pixel neighbourhood above 10 % of its peak. Spots closer than `merge_px` are one spot.
 /// `clipped` marks raw-saturated pixels. Sorted by intensity, brightest first.
@@ -55,8 +61,13 @@ pub fn find_spots(
         .filter(|&i| allowed(i))
         .map(|i| plane[i] as f64)
         .fold(0.0f64, f64::max);
+    let min = (0..w * h)
+        .filter(|&i| allowed(i))
+        .map(|i| plane[i] as f64)
+        .fold(f64::INFINITY, f64::min);
     let threshold = (k_sigma * sigma).max(fraction * max);
-    if max.is_nan() || max <= threshold {
+    // a flat region (no contrast) has no spot, whatever its level
+    if max.is_nan() || max <= threshold || max <= min {
         return Vec::new();
     }
     let mut label = vec![u32::MAX; w * h];
@@ -87,7 +98,10 @@ pub fn find_spots(
                 }
             }
         }
-        spots.push(measure_spot(plane, raster, &members, clipped));
+        // noise crosses the threshold in isolated pixels; a glare point covers its PSF
+        if members.len() >= MIN_SPOT_PIXELS {
+            spots.push(measure_spot(plane, raster, &members, clipped));
+        }
     }
     // merge spots whose centres are close (one glare point split by its fringes)
     spots.sort_by(|a, b| b.intensity.total_cmp(&a.intensity));

@@ -1,0 +1,229 @@
+//! Round trip: rendered frames of known shape, measured back (issue 11). Small frames keep the
+//! suite fast; the 1024² default is exercised by the CLI tests and `glare render`.
+
+use glare::geometry::Side;
+use glare::measure::{measure_frame, measure_recording, CorrectionMatrix, MeasureSetup};
+use glare::render::{FrameParams, RenderSettings, Renderer};
+use glare::scene::Scene;
+use std::path::Path;
+
+/// The paper's section 4.2 rig: red on the right, green on the left, both θ = 95°, Φ = 45°.
+fn encoding_scene(frame_px: u32) -> Scene {
+    let mut scene = Scene::paper_rig();
+    for light in &mut scene.lights {
+        light.azimuth_deg = 95.0;
+        light.elevation_deg = 45.0;
+        light.side = if light.name == "green" {
+            Side::Left
+        } else {
+            Side::Right
+        };
+    }
+    scene.camera.frame_px = [frame_px, frame_px];
+    scene
+}
+
+fn setup_for(renderer: &Renderer, scene: &Scene) -> MeasureSetup {
+    let matrix =
+        CorrectionMatrix::from_matrix_json(renderer.transfer_matrix_json(), "renderer").unwrap();
+    MeasureSetup::new(scene, matrix, u16::MAX).unwrap()
+}
+
+#[test]
+fn ellipsoid_round_trip_recovers_points_and_shape_with_clipping() {
+    let scene = encoding_scene(320);
+    let settings = RenderSettings {
+        lateral_irradiance: 40.0, // bright enough to clip the p = 0 spots (paper Fig. 7)
+        seed: 7,
+        ..RenderSettings::default()
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let setup = setup_for(&renderer, &scene);
+    let mut clipped_frames = 0;
+    for (k, &(aspect, phi)) in [(1.25, 20.0), (1.15, 75.0), (1.3, 130.0)]
+        .iter()
+        .enumerate()
+    {
+        let params = FrameParams {
+            aspect,
+            rotation_deg: phi,
+            ..FrameParams::of_scene(&scene)
+        };
+        let frame = renderer.render(&params, k).unwrap();
+        let m = measure_frame(&setup, "f", "f.png", frame.width, frame.height, &frame.rgb);
+        assert!(m.error.is_none(), "{m:?}");
+        for t in &frame.truth.glare_points {
+            let near = m
+                .glare_points
+                .iter()
+                .filter(|p| p.light == t.light && p.p == Some(t.p))
+                .map(|p| (p.sensor_px[0] - t.sensor_px[0]).hypot(p.sensor_px[1] - t.sensor_px[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                near < 0.5,
+                "A {aspect} φ {phi}: {} p={} off by {near} px",
+                t.light,
+                t.p
+            );
+        }
+        let shape = m.shape.as_ref().expect("a shape");
+        // within 2σ of the reported (1σ) uncertainty
+        let (da, dphi) = (shape.aspect - aspect, shape.rotation_deg - phi);
+        assert!(
+            da.abs() <= 2.0 * shape.uncertainty_aspect,
+            "A {} vs {aspect}: {shape:?}",
+            shape.aspect
+        );
+        assert!(
+            dphi.abs() <= 2.0 * shape.uncertainty_rotation_deg,
+            "φ {} vs {phi}: {shape:?}",
+            shape.rotation_deg
+        );
+        assert!(
+            shape.uncertainty_aspect < 0.02 && shape.uncertainty_rotation_deg < 2.0,
+            "{shape:?}"
+        );
+        let clipped_truth = frame.truth.clipped_pixels.iter().take(2).sum::<usize>() > 0;
+        if clipped_truth {
+            clipped_frames += 1;
+            assert!(
+                m.flags.iter().any(|f| f.starts_with("clipped_glare_point")),
+                "{:?}",
+                m.flags
+            );
+        }
+        assert!(serde_json::to_string(&m).unwrap().find("NaN").is_none());
+    }
+    assert!(clipped_frames > 0, "the test needs clipped frames");
+}
+
+#[test]
+fn unclipped_frame_has_no_clipping_flag() {
+    let scene = encoding_scene(320);
+    let settings = RenderSettings {
+        lateral_irradiance: 2.0,
+        ..RenderSettings::default()
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let setup = setup_for(&renderer, &scene);
+    let params = FrameParams {
+        aspect: 1.2,
+        rotation_deg: 40.0,
+        ..FrameParams::of_scene(&scene)
+    };
+    let frame = renderer.render(&params, 0).unwrap();
+    assert_eq!(frame.truth.clipped_pixels, vec![0, 0, 0]);
+    let m = measure_frame(&setup, "f", "f.png", frame.width, frame.height, &frame.rgb);
+    assert!(!m.flags.iter().any(|f| f.contains("clip")), "{:?}", m.flags);
+    assert!(m.shape.is_some(), "{:?}", m.flags);
+}
+
+#[test]
+fn empty_and_glare_free_frames_give_flagged_rows() {
+    let scene = encoding_scene(256);
+    let renderer = Renderer::new(&scene, &RenderSettings::default()).unwrap();
+    let setup = setup_for(&renderer, &scene);
+    // no drop: a uniform background
+    let flat = vec![20_000u16; 256 * 256 * 3];
+    let m = measure_frame(&setup, "flat", "flat.png", 256, 256, &flat);
+    assert!(m.flags.iter().any(|f| f == "no_drop"), "{:?}", m.flags);
+    assert!(m.shape.is_none() && m.glare_points.is_empty());
+    // all black
+    let m = measure_frame(
+        &setup,
+        "black",
+        "black.png",
+        256,
+        256,
+        &vec![0u16; 256 * 256 * 3],
+    );
+    assert!(m.flags.iter().any(|f| f == "no_drop"), "{:?}", m.flags);
+    // a drop without lateral lights
+    let dark = RenderSettings {
+        lateral_irradiance: 0.0,
+        ..RenderSettings::default()
+    };
+    let renderer = Renderer::new(&scene, &dark).unwrap();
+    let frame = renderer.render(&FrameParams::of_scene(&scene), 0).unwrap();
+    let m = measure_frame(&setup, "dark", "dark.png", 256, 256, &frame.rgb);
+    assert!(m.silhouette.is_some());
+    for light in ["red", "green"] {
+        assert!(
+            m.flags.contains(&format!("no_glare_point:{light}")),
+            "{:?} {:?}",
+            m.flags,
+            m.glare_points
+        );
+    }
+    assert!(m.shape.is_none());
+    // wrong sample count
+    let m = measure_frame(&setup, "short", "short.png", 256, 256, &flat[..100]);
+    assert_eq!(m.flags, vec!["unreadable".to_string()]);
+}
+
+fn file_digest(path: &Path) -> (u64, Vec<u8>) {
+    let bytes = std::fs::read(path).unwrap();
+    let meta = std::fs::metadata(path).unwrap();
+    (meta.len(), bytes)
+}
+
+#[test]
+fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_modified() {
+    let dir = std::env::temp_dir().join(format!("glare-measure-{}", std::process::id()));
+    let (input, out) = (dir.join("in"), dir.join("out"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&input).unwrap();
+    let scene = encoding_scene(256);
+    let renderer = Renderer::new(&scene, &RenderSettings::default()).unwrap();
+    let params = FrameParams {
+        aspect: 1.2,
+        rotation_deg: 30.0,
+        ..FrameParams::of_scene(&scene)
+    };
+    let report =
+        glare::render::render_sequence(&renderer, &[params.clone(), params], &input, false, &|| {})
+            .unwrap();
+    assert_eq!(report.rendered, 2);
+    std::fs::write(input.join("frame_00002.png"), b"not a png").unwrap();
+    std::fs::write(input.join("frame_00003.png"), b"").unwrap();
+    let files = glare::measure::list_frames(&input).unwrap();
+    assert_eq!(files.len(), 4);
+    let before: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
+    let setup = setup_for(&renderer, &scene);
+    let first = measure_recording(&setup, &files, &out, true, &|| {}).unwrap();
+    let flags: Vec<_> = first.frames.iter().map(|m| m.flags.clone()).collect();
+    assert!(
+        first.frames[0].shape.is_some() && first.frames[1].shape.is_some(),
+        "{flags:?}"
+    );
+    for m in &first.frames[2..] {
+        assert_eq!(m.flags, vec!["unreadable".to_string()]);
+        assert!(
+            m.error.as_deref().is_some_and(|e| e.contains(&m.frame)),
+            "{:?}",
+            m.error
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("measurements.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    // resume: every frame reused, same results
+    let again = measure_recording(&setup, &files, &out, true, &|| {}).unwrap();
+    assert_eq!(again.reused, 4);
+    for (a, b) in again.frames.iter().zip(&first.frames) {
+        assert_eq!(
+            (&a.frame, &a.flags, &a.error),
+            (&b.frame, &b.flags, &b.error)
+        );
+        let (sa, sb) = (
+            a.shape.as_ref().map(|s| s.aspect),
+            b.shape.as_ref().map(|s| s.aspect),
+        );
+        assert!(
+            sa.zip(sb).is_none_or(|(x, y)| (x - y).abs() < 1e-12),
+            "{sa:?} {sb:?}"
+        );
+    }
+    let after: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
+    assert_eq!(before, after, "inputs modified");
+    let _ = std::fs::remove_dir_all(&dir);
+}
