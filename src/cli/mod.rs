@@ -13,5 +13,6 @@ pub mod mie;
 pub mod orders;
 pub mod rainbow;
 pub mod render;
+pub mod recommend;
 pub mod run;
 pub mod study;
