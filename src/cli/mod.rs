@@ -12,7 +12,7 @@ pub mod measure;
 pub mod mie;
 pub mod orders;
 pub mod rainbow;
-pub mod render;
 pub mod recommend;
+pub mod render;
 pub mod run;
 pub mod study;
