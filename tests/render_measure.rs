@@ -1,7 +1,6 @@
 //! Round trip: rendered frames of known shape, measured back (issue 11). Small frames keep the
 //! suite fast; the 1024² default is exercised by the CLI tests and `glare render`.
 
-use glare::geometry::Side;
 use glare::measure::{measure_frame, measure_recording, CorrectionMatrix, MeasureSetup};
 use glare::render::{FrameParams, RenderSettings, Renderer};
 use glare::scene::Scene;
@@ -9,16 +8,7 @@ use std::path::Path;
 
 /// The paper's section 4.2 rig: red on the right, green on the left, both θ = 95°, Φ = 45°.
 fn encoding_scene(frame_px: u32) -> Scene {
-    let mut scene = Scene::paper_rig();
-    for light in &mut scene.lights {
-        light.azimuth_deg = 95.0;
-        light.elevation_deg = 45.0;
-        light.side = if light.name == "green" {
-            Side::Left
-        } else {
-            Side::Right
-        };
-    }
+    let mut scene = glare::ellipsoid::paper_encoding_scene();
     scene.camera.frame_px = [frame_px, frame_px];
     scene
 }
@@ -226,4 +216,17 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     let after: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
     assert_eq!(before, after, "inputs modified");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sessile_scenes_are_refused_by_name() {
+    let scene = Scene::paper_rig(); // γ = 80°
+    let err = Renderer::new(&scene, &RenderSettings::default())
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        err.contains("droplet.contact_angle_deg") && err.contains("80"),
+        "{err}"
+    );
 }

@@ -20,7 +20,7 @@ pub struct MeasureArgs {
     /// `transfer_matrix`); default: the ASC matrix of the scene's LEDs and camera.
     #[arg(long)]
     pub matrix: Option<PathBuf>,
-    /// Scene file (TOML) of the rig that recorded the frames; default: the paper's rig.
+    /// Scene file (TOML) of the rig that recorded the frames; default: the paper's section 4.2 rig (as `glare render`).
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Output directory: measurements.csv, the plots and frames/<stem>.json (resume data).
@@ -45,7 +45,7 @@ pub fn run(args: MeasureArgs) -> Result<()> {
                 .with_context(|| format!("reading scene file {}", path.display()))?;
             Scene::from_toml(&text, &path.display().to_string())?
         }
-        None => Scene::paper_rig(),
+        None => glare::ellipsoid::paper_encoding_scene(),
     };
     let (matrix_json, origin) = match &args.matrix {
         Some(path) => {

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene file (TOML); default: the paper's rig (`glare run --print-scene`).
+    /// Scene file (TOML); default: the paper's section 4.2 rig (free 2 mm drop, red right and green left at θ = 95°, Φ = 45°, blue backlight).
     pub scene: Option<PathBuf>,
     /// Output directory: frame_NNNNN.png (16-bit RGB) and frame_NNNNN.truth.json.
     #[arg(long)]
@@ -84,7 +84,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
                 .with_context(|| format!("reading scene file {}", path.display()))?;
             Scene::from_toml(&text, &path.display().to_string())?
         }
-        None => Scene::paper_rig(),
+        None => glare::ellipsoid::paper_encoding_scene(),
     };
     let value = |field: &str, t: &Option<String>| -> Result<Option<ScheduleValue>> {
         Ok(t.as_deref()

@@ -110,6 +110,8 @@ pub struct MeasureSetup {
     pub px_per_mm: f64,
     /// Relative index of the drop at each lateral light's peak (scene order).
     pub m: Vec<f64>,
+    /// The ellipsoid inverse of the scene's rig.
+    pub shape: super::shape::ShapeInverse,
 }
 
 impl MeasureSetup {
@@ -150,6 +152,7 @@ impl MeasureSetup {
             matrix,
             saturation,
             m,
+            shape: super::shape::ShapeInverse::new(scene)?,
         })
     }
 }
@@ -176,6 +179,11 @@ pub struct ShapeEstimate {
     pub uncertainty_aspect: f64,
     pub uncertainty_rotation_deg: f64,
     pub residual_px: f64,
+    /// The residual is within the pixel error (the ellipsoid model explains the points).
+    pub fits: bool,
+    /// More than one (A, φ) fits, or φ is undefined (A = 1).
+    pub ambiguous: bool,
+    pub rotation_defined: bool,
     pub statement: String,
 }
 
@@ -392,11 +400,19 @@ pub fn measure_frame(
         }
     }
     let shape = match &sil {
-        Some(sil) => super::shape::estimate(setup, sil, &points, &delta),
+        Some(sil) => setup.shape.estimate(sil, &points, &delta),
         None => Err("no contour".to_string()),
     };
     let shape = match shape {
-        Ok(s) => Some(s),
+        Ok(s) => {
+            if !s.fits {
+                flags.push("shape_does_not_fit".to_string());
+            }
+            if s.ambiguous {
+                flags.push("ambiguous_shape".to_string());
+            }
+            Some(s)
+        }
         Err(why) => {
             flags.push(format!("no_shape: {why}"));
             None

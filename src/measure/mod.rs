@@ -16,19 +16,21 @@
 //!   at each light's scattering angle, positions w·ê relative to the contour centre): the
 //!   brightest spot is the brightest predicted order (p = 0 for the paper's lateral lights),
 //!   the others the nearest prediction within 12 % of the radius.
+//! - **Shape** ([`shape::ShapeInverse`]): the ellipsoid module's inverse on Δ and heights.
 //! - **Flags**: `no_drop`, `drop_cut_by_border`, `no_glare_point:<light>`,
 //!   `clipped_glare_point:<light>`, `more_glare_points_than_predicted:<light>` (a non-convex
 //!   interface, paper section 4.4), `unattributed_glare_point:<light>`,
 //!   `clipping_crosstalk:<light>` (a clipped glare point of another light left a residue in this
 //!   light's corrected image — clipped pixels break the correction; the residue is dropped),
-//!   `no_shape` (the inverse
+//!   `shape_does_not_fit` (the inverse's residual exceeds the pixel error: not an ellipsoid),
+//!   `ambiguous_shape` (several (A, φ) fit, or φ is undefined), `no_shape` (the inverse
 //!   had no two Δ, or failed), `unreadable` (the file could not be read: its row carries the
 //!   error and the other frames go on).
 
 pub mod contour;
 mod frame;
 mod sequence;
-mod shape;
+pub mod shape;
 pub mod spots;
 
 pub use frame::{

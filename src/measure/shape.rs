@@ -1,144 +1,127 @@
-//! (A, φ) from the measured Δ (and heights) of the lateral lights' p = 0 glare points.
+//! (A, φ) from the measured Δ and heights of the lateral lights' p = 0 glare points, by the
+//! ellipsoid module's inverse ([`crate::ellipsoid::InverseSolver`], paper Appendix A), its
+//! forward table built once per recording.
 //!
-//! Stand-in for the ellipsoid module's inverse until it lands on main: least squares over
-//! (A, φ) with the renderer's forward model (reflection point on the ellipsoid of the contour's
-//! vertical radius, pinhole projection), started from a grid, polished by Gauss–Newton; the
-//! uncertainty is the 1σ of the linearised fit for a position error of [`PIXEL_ERROR_PX`].
+//! The solver's rig has the scene's drop radius. A frame's drop may differ in size: the whole
+//! geometry scales with the radius except the pinhole distance (a relative effect of r/L ≈ 1 %
+//! of the size change), so the measured offsets are scaled by the ratio of the scene sphere's
+//! contour height to the measured one before the inverse.
 
 use super::contour::Silhouette;
-use super::frame::{MeasureSetup, MeasuredPoint, ShapeEstimate};
-use crate::render::body::DropBody;
-use crate::render::lateral::reflection_point;
+use super::frame::{MeasuredPoint, ShapeEstimate};
+use crate::ellipsoid::{
+    EllipsoidRig, EllipsoidShape, ForwardOptions, InverseOptions, InverseSolver, Measurement,
+};
+use crate::error::Result;
+use crate::scene::Scene;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
-/// 1σ error of a measured glare-point position, px (centroid of a noisy spot).
+/// 1σ error of a measured glare-point position, px: the centroid error of the rendered round
+/// trips (≤ 0.13 px with noise and clipping, tests/render_measure.rs).
 pub const PIXEL_ERROR_PX: f64 = 0.15;
 
-pub(super) fn estimate(
-    setup: &MeasureSetup,
-    sil: &Silhouette,
-    points: &[MeasuredPoint],
-    delta: &BTreeMap<String, f64>,
-) -> Result<ShapeEstimate, String> {
-    let camera = setup.scene.camera.pinhole().map_err(|e| e.to_string())?;
-    // (light index, measured Δ, measured height)
-    let data: Vec<(usize, f64, f64)> = setup
-        .scene
-        .lights
-        .iter()
-        .enumerate()
-        .filter_map(|(i, l)| {
-            let d = *delta.get(&l.name)?;
-            let p = points
-                .iter()
-                .find(|p| p.light == l.name && p.p == Some(0))?;
-            Some((i, d, p.sensor_px[1] - sil.centre_v_px))
-        })
-        .collect();
-    if data.len() < 2 {
-        return Err(format!(
-            "{} lateral glare point(s) with Δ; the inverse needs two",
-            data.len()
-        ));
+/// The inverse of one scene, shared by every frame.
+#[derive(Clone)]
+pub struct ShapeInverse {
+    solver: Option<Arc<InverseSolver>>,
+    /// Lateral lights the solver knows (their p = 0 point reaches the camera on the sphere).
+    lights: Vec<String>,
+    /// Contour height of the scene's sphere, px.
+    sphere_height_px: f64,
+    /// Why there is no solver.
+    unavailable: Option<String>,
+}
+
+impl std::fmt::Debug for ShapeInverse {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShapeInverse")
+            .field("lights", &self.lights)
+            .field("sphere_height_px", &self.sphere_height_px)
+            .field("unavailable", &self.unavailable)
+            .finish()
     }
-    let radius = 0.5 * sil.height_px / setup.px_per_mm;
-    let forward = |a: f64, phi: f64| -> Option<Vec<f64>> {
-        let body = DropBody::new(radius, a, phi);
-        let mut out = Vec::with_capacity(2 * data.len());
-        for &(i, _, _) in &data {
-            let x = reflection_point(&body, &setup.scene.lights[i].position(), &camera)?;
-            let px = camera.project_px(&x)?;
-            out.push(px[0]);
-            out.push(px[1]);
-        }
-        Some(out)
-    };
-    let measured: Vec<f64> = data.iter().flat_map(|&(_, d, h)| [d, h]).collect();
-    let misfit = |pred: &[f64]| {
-        pred.iter()
-            .zip(&measured)
-            .map(|(p, m)| (p - m).powi(2))
-            .sum::<f64>()
-    };
-    let mut best = (f64::MAX, 1.0, 0.0);
-    for ia in 0..=20 {
-        let a = 1.0 + 0.05 * ia as f64;
-        for ip in 0..36 {
-            let phi = 5.0 * ip as f64;
-            if let Some(p) = forward(a, phi) {
-                let f = misfit(&p);
-                if f < best.0 {
-                    best = (f, a, phi);
-                }
-            }
-        }
-    }
-    let (_, mut a, mut phi) = best;
-    let jacobian = |a: f64, phi: f64| -> Option<(Vec<f64>, Vec<[f64; 2]>)> {
-        let p = forward(a, phi)?;
-        let (ha, hp) = (1e-5, 1e-4);
-        let pa = forward(a + ha, phi)?;
-        let pp = forward(a, phi + hp)?;
-        let j = (0..p.len())
-            .map(|k| [(pa[k] - p[k]) / ha, (pp[k] - p[k]) / hp])
-            .collect();
-        Some((p, j))
-    };
-    for _ in 0..30 {
-        let Some((p, j)) = jacobian(a, phi) else {
-            break;
+}
+
+impl ShapeInverse {
+    pub fn new(scene: &Scene) -> Result<Self> {
+        let rig = EllipsoidRig::from_scene(scene)?;
+        let sphere = rig.forward(EllipsoidShape::new(1.0, 0.0), &ForwardOptions::default())?;
+        let options = InverseOptions {
+            pixel_error_px: PIXEL_ERROR_PX,
+            ..InverseOptions::default()
         };
-        let (mut n, mut g) = (
-            nalgebra::Matrix2::<f64>::zeros(),
-            nalgebra::Vector2::<f64>::zeros(),
-        );
-        for (row, (pk, mk)) in j.iter().zip(p.iter().zip(&measured)) {
-            let v = nalgebra::Vector2::new(row[0], row[1]);
-            n += v * v.transpose();
-            g += v * (mk - pk);
-        }
-        let n = n + nalgebra::Matrix2::identity() * 1e-9 * n.trace();
-        let Some(step) = n.lu().solve(&g) else { break };
-        let f0 = misfit(&p);
-        let mut t = 1.0;
-        let mut moved = false;
-        while t > 1e-4 {
-            let (na, np) = ((a + t * step[0]).max(1.0), phi + t * step[1]);
-            if let Some(q) = forward(na, np) {
-                if misfit(&q) <= f0 {
-                    a = na;
-                    phi = np;
-                    moved = true;
-                    break;
-                }
+        let names: Vec<&str> = scene
+            .lights
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|n| sphere.point(n).is_some())
+            .collect();
+        let (solver, unavailable) = if names.is_empty() {
+            (
+                None,
+                Some("no lateral light's p = 0 glare point reaches the camera".to_string()),
+            )
+        } else {
+            match InverseSolver::new(&rig, &names, options) {
+                Ok(s) => (Some(Arc::new(s)), None),
+                Err(e) => (None, Some(e.to_string())),
             }
-            t *= 0.5;
-        }
-        if !moved || (t * step[0]).abs() < 1e-10 && (t * step[1]).abs() < 1e-8 {
-            break;
-        }
+        };
+        Ok(ShapeInverse {
+            solver,
+            lights: names.iter().map(|n| n.to_string()).collect(),
+            sphere_height_px: sphere.contour.height_px,
+            unavailable,
+        })
     }
-    let (p, j) = jacobian(a, phi).ok_or("the forward model has no reflection point")?;
-    let residual = (misfit(&p) / p.len() as f64).sqrt();
-    let mut n = nalgebra::Matrix2::<f64>::zeros();
-    for row in &j {
-        let v = nalgebra::Vector2::new(row[0], row[1]);
-        n += v * v.transpose();
+
+    pub(super) fn estimate(
+        &self,
+        sil: &Silhouette,
+        points: &[MeasuredPoint],
+        delta: &BTreeMap<String, f64>,
+    ) -> std::result::Result<ShapeEstimate, String> {
+        let solver = self.solver.as_ref().ok_or_else(|| {
+            self.unavailable
+                .clone()
+                .unwrap_or_else(|| "no inverse".to_string())
+        })?;
+        if !(sil.height_px > 0.0) {
+            return Err("the contour has no height".to_string());
+        }
+        let scale = self.sphere_height_px / sil.height_px;
+        let measurements: Vec<Measurement> = self
+            .lights
+            .iter()
+            .filter_map(|name| {
+                let d = *delta.get(name)?;
+                let p = points.iter().find(|p| &p.light == name && p.p == Some(0))?;
+                Some(Measurement {
+                    light: name.clone(),
+                    delta_px: d * scale,
+                    height_px: Some((p.sensor_px[1] - sil.centre_v_px) * scale),
+                })
+            })
+            .collect();
+        if measurements.is_empty() {
+            return Err("no lateral p = 0 glare point with Δ".to_string());
+        }
+        let r = solver.solve(&measurements).map_err(|e| e.to_string())?;
+        Ok(ShapeEstimate {
+            aspect: r.aspect,
+            rotation_deg: r.rotation_deg,
+            uncertainty_aspect: r.uncertainty.aspect,
+            uncertainty_rotation_deg: r.uncertainty.rotation_deg,
+            // back in the frame's pixels
+            residual_px: r.residual_px / scale,
+            fits: r.fits,
+            ambiguous: r.ambiguous,
+            rotation_defined: r.rotation_defined,
+            statement: format!(
+                "{} (offsets scaled by {scale:.5} to the scene's drop size). {}",
+                r.statement, r.model
+            ),
+        })
     }
-    let cov = n
-        .try_inverse()
-        .map(|c| c * PIXEL_ERROR_PX.max(residual).powi(2))
-        .unwrap_or_else(|| nalgebra::Matrix2::identity() * f64::INFINITY);
-    Ok(ShapeEstimate {
-        aspect: a,
-        rotation_deg: phi.rem_euclid(180.0),
-        uncertainty_aspect: cov[(0, 0)].sqrt(),
-        uncertainty_rotation_deg: cov[(1, 1)].sqrt().min(90.0),
-        residual_px: residual,
-        statement: format!(
-            "least squares over (A, φ) from {} glare points (Δ and height): renderer's forward \
-             model; ellipsoid-module inverse not yet used",
-            data.len()
-        ),
-    })
 }

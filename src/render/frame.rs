@@ -218,6 +218,13 @@ impl Renderer {
     pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self> {
         scene.validate()?;
         settings.validate()?;
+        if let Some(gamma) = scene.droplet.contact_angle_deg {
+            return Err(GlareError::invalid(
+                "droplet.contact_angle_deg",
+                gamma,
+                "no contact angle: the renderer draws free drops (the paper's Figs. 7–17);                  sessile caps are not rendered yet",
+            ));
+        }
         let camera = scene.camera.pinhole()?;
         let [width, height] = scene.camera.frame_px;
         let raster = Raster {
