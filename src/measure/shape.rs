@@ -87,7 +87,7 @@ impl ShapeInverse {
                 .clone()
                 .unwrap_or_else(|| "no inverse".to_string())
         })?;
-        if !(sil.height_px > 0.0) {
+        if sil.height_px.is_nan() || sil.height_px <= 0.0 {
             return Err("the contour has no height".to_string());
         }
         let scale = self.sphere_height_px / sil.height_px;
