@@ -180,7 +180,7 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     assert_eq!(files.len(), 4);
     let before: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
     let setup = setup_for(&renderer, &scene);
-    let first = measure_recording(&setup, &files, &out, true, &|| {}).unwrap();
+    let first = measure_recording(&setup, &files, &out, true, true, &|| {}).unwrap();
     let flags: Vec<_> = first.frames.iter().map(|m| m.flags.clone()).collect();
     assert!(
         first.frames[0].shape.is_some() && first.frames[1].shape.is_some(),
@@ -196,8 +196,9 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     }
     let csv = std::fs::read_to_string(out.join("measurements.csv")).unwrap();
     assert_eq!(csv.lines().count(), 5, "{csv}");
+    assert!(out.join("overlays/frame_00000.png").is_file() && out.join("aspect.png").is_file());
     // resume: every frame reused, same results
-    let again = measure_recording(&setup, &files, &out, true, &|| {}).unwrap();
+    let again = measure_recording(&setup, &files, &out, true, true, &|| {}).unwrap();
     assert_eq!(again.reused, 4);
     for (a, b) in again.frames.iter().zip(&first.frames) {
         assert_eq!(

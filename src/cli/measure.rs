@@ -32,6 +32,9 @@ pub struct MeasureArgs {
     /// Measure every frame again instead of reusing frames/<stem>.json.
     #[arg(long)]
     pub fresh: bool,
+    /// Also write overlays/<stem>.png: the frame and each corrected image with contour and points.
+    #[arg(long)]
+    pub overlay: bool,
     /// Print the measurements as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -69,7 +72,14 @@ pub fn run(args: MeasureArgs) -> Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating output directory {}", args.out.display()))?;
     let bar = progress_bar(inputs.len() as u64, "measuring");
-    let report = measure_recording(&setup, &inputs, &args.out, !args.fresh, &|| bar.inc(1))?;
+    let report = measure_recording(
+        &setup,
+        &inputs,
+        &args.out,
+        !args.fresh,
+        args.overlay,
+        &|| bar.inc(1),
+    )?;
     bar.finish_and_clear();
     let mut doc = frames_json(&report);
     doc["model"] = json!({

@@ -224,6 +224,20 @@ impl FrameMeasurement {
     }
 }
 
+/// Each light's image from interleaved counts (`matrix.channels` per pixel): `l_i = Σ_k C_ik I_k`
+/// (paper Eq. 13).
+pub fn corrected_planes(matrix: &CorrectionMatrix, data: &[u16], npx: usize) -> Vec<Vec<f32>> {
+    let nch = matrix.channels.len();
+    let mut planes = vec![vec![0.0f32; npx]; matrix.lights.len()];
+    for p in 0..npx.min(data.len() / nch.max(1)) {
+        let px = &data[p * nch..(p + 1) * nch];
+        for (plane, row) in planes.iter_mut().zip(&matrix.correction) {
+            plane[p] = row.iter().zip(px).map(|(c, &v)| c * v as f64).sum::<f64>() as f32;
+        }
+    }
+    planes
+}
+
 /// Measures one frame of interleaved counts (`channels` per pixel, the matrix's channel order).
 pub fn measure_frame(
     setup: &MeasureSetup,
@@ -247,16 +261,13 @@ pub fn measure_frame(
         height,
         px_per_mm: setup.px_per_mm,
     };
-    // colour correction and clipping mask
-    let nl = setup.matrix.lights.len();
-    let mut planes = vec![vec![0.0f32; npx]; nl];
+    let planes = corrected_planes(&setup.matrix, data, npx);
+    // clipping mask
     let mut clipped = vec![false; npx];
-    for p in 0..npx {
-        let px = &data[p * nch..(p + 1) * nch];
-        clipped[p] = px.iter().any(|&v| v >= setup.saturation);
-        for (i, row) in setup.matrix.correction.iter().enumerate() {
-            planes[i][p] = row.iter().zip(px).map(|(c, &v)| c * v as f64).sum::<f64>() as f32;
-        }
+    for (p, c) in clipped.iter_mut().enumerate() {
+        *c = data[p * nch..(p + 1) * nch]
+            .iter()
+            .any(|&v| v >= setup.saturation);
     }
     let index = |name: &str| {
         setup

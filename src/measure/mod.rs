@@ -29,11 +29,13 @@
 
 pub mod contour;
 mod frame;
+pub mod overlay;
 mod sequence;
 pub mod shape;
 pub mod spots;
 
 pub use frame::{
-    measure_frame, CorrectionMatrix, FrameMeasurement, MeasureSetup, MeasuredPoint, ShapeEstimate,
+    corrected_planes, measure_frame, CorrectionMatrix, FrameMeasurement, MeasureSetup,
+    MeasuredPoint, ShapeEstimate,
 };
 pub use sequence::{frames_json, list_frames, measure_recording, MeasureReport, CSV_FILE};

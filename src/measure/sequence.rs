@@ -132,10 +132,18 @@ pub fn measure_recording(
     inputs: &[PathBuf],
     out_dir: &Path,
     resume: bool,
+    overlays: bool,
     on_frame: &(dyn Fn() + Sync),
 ) -> Result<MeasureReport> {
     let start = Instant::now();
     let cache = out_dir.join("frames");
+    if overlays {
+        let dir = out_dir.join("overlays");
+        std::fs::create_dir_all(&dir).map_err(|e| GlareError::Io {
+            path: dir.display().to_string(),
+            message: e.to_string(),
+        })?;
+    }
     std::fs::create_dir_all(&cache).map_err(|e| GlareError::Io {
         path: cache.display().to_string(),
         message: e.to_string(),
@@ -162,7 +170,14 @@ pub fn measure_recording(
                 }
             }
             let m = match read_png_rgb16(path) {
-                Ok((w, h, data)) => measure_frame(setup, &name, &file, w, h, &data),
+                Ok((w, h, data)) => {
+                    let m = measure_frame(setup, &name, &file, w, h, &data);
+                    if overlays {
+                        let png = super::overlay::overlay_png(setup, w, h, &data, &m, 2)?;
+                        write_atomic(&out_dir.join("overlays").join(format!("{name}.png")), &png)?;
+                    }
+                    m
+                }
                 Err(e) => FrameMeasurement::unreadable(&name, &file, &e.to_string()),
             };
             let doc = json!({ "input_fingerprint": print, "measurement": m });
@@ -178,7 +193,16 @@ pub fn measure_recording(
     let frames: Vec<FrameMeasurement> = results.into_iter().map(|r| r.0).collect();
     let mut files = vec![out_dir.join(CSV_FILE)];
     write_atomic(&files[0], csv_table(setup, &frames).as_bytes())?;
-    for (name, fig) in figures(setup, &frames)
+    // (A, φ) of the truth files beside rendered frames, for the plots
+    let truth: Vec<Option<(f64, f64)>> = inputs
+        .iter()
+        .map(|p| {
+            let text = std::fs::read_to_string(p.with_extension("truth.json")).ok()?;
+            let v: Value = serde_json::from_str(&text).ok()?;
+            Some((v["aspect"].as_f64()?, v["rotation_deg"].as_f64()?))
+        })
+        .collect();
+    for (name, fig) in figures(setup, &frames, &truth)
         .into_iter()
         .filter(|(_, f)| !f.series.is_empty())
     {
@@ -299,7 +323,11 @@ pub fn frames_json(report: &MeasureReport) -> Value {
 }
 
 /// Plots over frames: intensity per light (paper Fig. 11), Δ per light, (A, φ).
-fn figures(setup: &MeasureSetup, frames: &[FrameMeasurement]) -> Vec<(String, Figure)> {
+fn figures(
+    setup: &MeasureSetup,
+    frames: &[FrameMeasurement],
+    truth: &[Option<(f64, f64)>],
+) -> Vec<(String, Figure)> {
     let names = lights(setup);
     let color = |n: &str, i: usize| match n {
         "red" => plot::Rgb(200, 30, 30),
@@ -360,13 +388,26 @@ fn figures(setup: &MeasureSetup, frames: &[FrameMeasurement]) -> Vec<(String, Fi
             .filter_map(|(k, m)| m.shape.as_ref().map(|s| (k as f64, f(s))))
             .collect()
     };
+    let truth_series = |k: usize, color: plot::Rgb| -> Vec<Series> {
+        let pts: Vec<(f64, f64)> = truth
+            .iter()
+            .enumerate()
+            .filter_map(|(i, t)| t.map(|t| (i as f64, if k == 0 { t.0 } else { t.1 })))
+            .collect();
+        if pts.is_empty() {
+            Vec::new()
+        } else {
+            vec![Series::line("truth", pts, color)]
+        }
+    };
     let mut fig = Figure::new("Aspect ratio A from the ellipsoid inverse", "frame", "A");
     fig.series = vec![Series::points(
-        "A",
+        "A measured",
         pts(&|s| s.aspect),
         plot::Rgb(40, 40, 40),
     )];
     fig.series.retain(|s| !s.points.is_empty());
+    fig.series.extend(truth_series(0, plot::Rgb(200, 120, 0)));
     out.push(("aspect.png".to_string(), fig));
     let mut fig = Figure::new(
         "Rotation φ from the ellipsoid inverse",
@@ -374,11 +415,12 @@ fn figures(setup: &MeasureSetup, frames: &[FrameMeasurement]) -> Vec<(String, Fi
         "φ, degrees",
     );
     fig.series = vec![Series::points(
-        "φ",
+        "φ measured",
         pts(&|s| s.rotation_deg),
         plot::Rgb(120, 40, 160),
     )];
     fig.series.retain(|s| !s.points.is_empty());
+    fig.series.extend(truth_series(1, plot::Rgb(200, 120, 0)));
     out.push(("rotation.png".to_string(), fig));
     out
 }
