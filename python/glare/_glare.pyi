@@ -215,6 +215,21 @@ def orders(
     divergence_tolerance_deg: float = 0.1,
     as_arrays: Literal[True],
 ) -> Dict[str, np.ndarray]: ...
+def orders_wave(
+    theta_deg: float,
+    wavelength_nm: float,
+    *,
+    diameter_mm: float = 2.0,
+    half_aperture_deg: float = 3.6,
+    medium: str = "water-iapws",
+    surrounding: str = "air",
+    temperature_c: float = 20.0,
+    pmax: int = 10,
+    threshold: float = 1e-3,
+    divergence_tolerance_deg: float = 0.1,
+) -> Dict[str, Any]:
+    """Per-order glare-point images at θ ranked by their peak, GO beside them (glare orders --wave)."""
+
 def rainbow(
     p: Orders,
     wavelength_nm: Optional[Real] = None,

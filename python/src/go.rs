@@ -501,3 +501,50 @@ pub fn rainbows(
         ),
     })
 }
+
+/// orders_wave(theta_deg, wavelength_nm, *, diameter_mm=2.0, half_aperture_deg=3.6, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1)
+/// --
+///
+/// The wave-optics answer of `glare orders --wave`: the glare-point image (paper Eq. 4) of each
+/// Debye order p ≤ pmax of a `diameter_mm` drop through the lens at scattering angle
+/// `theta_deg`, orders ranked by their image peak, the geometrical-optics points beside them
+/// and where the two disagree (rainbow in the window, GO-invisible orders that the image shows, …).
+/// Returns the typed comparison (glare::study::orders::WaveComparison) as a dict.
+#[pyfunction]
+#[pyo3(signature = (theta_deg, wavelength_nm, *, diameter_mm=2.0, half_aperture_deg=3.6, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1))]
+#[allow(clippy::too_many_arguments)]
+pub fn orders_wave(
+    py: Python<'_>,
+    theta_deg: f64,
+    wavelength_nm: f64,
+    diameter_mm: f64,
+    half_aperture_deg: f64,
+    medium: &str,
+    surrounding: &str,
+    temperature_c: f64,
+    pmax: u32,
+    threshold: f64,
+    divergence_tolerance_deg: f64,
+) -> PyResult<Py<PyAny>> {
+    use glare::study::orders::{wave_comparison, WaveQuery};
+    let opts = options(pmax, threshold, divergence_tolerance_deg)?;
+    let media = Media::new(medium, surrounding, &[temperature_c])?;
+    let query = WaveQuery {
+        wavelength_nm,
+        diameter_mm,
+        half_aperture_deg,
+        medium: medium.to_string(),
+        surrounding: surrounding.to_string(),
+        temperature_c,
+        pmax,
+        threshold,
+    };
+    let result = py
+        .detach(|| -> glare::Result<_> {
+            let m = media.relative(wavelength_nm, temperature_c)?.m_relative.re;
+            let go_points = go::glare_points(m, theta_deg, &opts)?;
+            wave_comparison(&query, theta_deg, &go_points)
+        })
+        .or_py()?;
+    crate::convert::to_py(py, &result, "orders_wave")
+}

@@ -26,6 +26,7 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(medium::size_parameter, module)?)?;
     module.add_function(wrap_pyfunction!(medium::media, module)?)?;
     module.add_function(wrap_pyfunction!(go::orders, module)?)?;
+    module.add_function(wrap_pyfunction!(go::orders_wave, module)?)?;
     module.add_function(wrap_pyfunction!(go::rainbow, module)?)?;
     module.add_function(wrap_pyfunction!(go::rainbows, module)?)?;
     module.add_function(wrap_pyfunction!(mie::mie, module)?)?;

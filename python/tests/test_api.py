@@ -214,3 +214,19 @@ def test_image_arrays_of_angles_and_lens_forms():
     assert a.half_aperture_deg == pytest.approx(math.degrees(math.atan(0.05)))
     every = glare.image(130.0, x, m, 5.0, w, orders="all")
     assert sorted(every.orders) == list(range(8))
+
+
+def test_orders_wave_ranks_the_images_of_the_orders():
+    # paper Fig. 9b: at θ = 105° (red, 2 mm) the image shows p = 0 and p = 3, as GO says
+    r = glare.orders_wave(105.0, 632.0, pmax=5)
+    assert r["visible_orders"] == [0, 3]
+    ranked = [o["p"] for o in r["orders"]]
+    assert ranked[:2] == [0, 3] and sorted(ranked) == list(range(6))
+    p0 = r["orders"][0]
+    assert p0["rank"] == 1 and abs(p0["go_w"][0] - math.cos(math.radians(52.5))) < 1e-12
+    # the image peak sits within the lens-window sweep of the GO point
+    lo, hi = p0["go_sweep_ranges"][0]
+    assert min(lo, hi) - 0.02 <= p0["peak_w"] <= max(lo, hi) + 0.02
+    assert abs(r["x"] - glare.sphere(2.0, 632.0).x) < 1e-9
+    with pytest.raises(ValueError, match="pmax"):
+        glare.orders_wave(105.0, 632.0, pmax=500)
