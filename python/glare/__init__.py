@@ -20,6 +20,7 @@ coordinate w with the p = 0 glare point of a light at θ at w = +cos(θ/2).
 """
 
 from ._glare import (  # noqa: F401
+    AiryResult,
     DebyeResult,
     Efficiencies,
     GlareError,
@@ -32,6 +33,8 @@ from ._glare import (  # noqa: F401
     RelativeIndex,
     Sphere,
     __version__,
+    airy,
+    airy_ai,
     debye,
     default_scene,
     efficiencies,
@@ -50,6 +53,7 @@ from ._glare import (  # noqa: F401
 )
 
 __all__ = [
+    "AiryResult",
     "DebyeResult",
     "Efficiencies",
     "GlareError",
@@ -62,6 +66,8 @@ __all__ = [
     "RelativeIndex",
     "Sphere",
     "__version__",
+    "airy",
+    "airy_ai",
     "debye",
     "default_scene",
     "efficiencies",

@@ -131,6 +131,24 @@ class DebyeResult:
     terms: int
     model: str
 
+class AiryResult:
+    p: int
+    m: float
+    x: float
+    rainbow_deg: float
+    shift_deg: float
+    width_deg: float
+    angles_deg: FloatOut
+    z: FloatOut
+    s1: ComplexOut
+    s2: ComplexOut
+    s1_corrected: ComplexOut
+    s2_corrected: ComplexOut
+    error_par: FloatOut
+    error_perp: FloatOut
+    maxima: List[Dict[str, Any]]
+    model: str
+
 class ImagePeak:
     w: float
     intensity: float
@@ -331,3 +349,9 @@ def run_scene(
 
 def study(study: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     """Computes a figure study (path or TOML text) and returns its result."""
+
+def airy(p: int, m: float, x: float, angles_deg: Real, *, maxima: int = 3) -> AiryResult:
+    """Airy theory of the rainbow of order p at the angles, with error estimates against Debye."""
+
+def airy_ai(x: Real) -> Tuple[FloatOut, FloatOut]:
+    """Ai(x) and Ai'(x)."""

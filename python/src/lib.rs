@@ -6,6 +6,7 @@
 //! This crate is its own workspace and the only one that depends on PyO3: the main crate builds
 //! and tests without Python.
 
+mod airy;
 mod convert;
 mod debye;
 mod go;
@@ -33,6 +34,8 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(mie::efficiencies, module)?)?;
     module.add_function(wrap_pyfunction!(debye::debye, module)?)?;
     module.add_function(wrap_pyfunction!(image::image, module)?)?;
+    module.add_function(wrap_pyfunction!(airy::airy, module)?)?;
+    module.add_function(wrap_pyfunction!(airy::airy_ai, module)?)?;
     module.add_function(wrap_pyfunction!(scene::run_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::default_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::study, module)?)?;
@@ -46,5 +49,6 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<debye::DebyeResult>()?;
     module.add_class::<image::Image>()?;
     module.add_class::<image::ImagePeak>()?;
+    module.add_class::<airy::AiryResult>()?;
     Ok(())
 }
