@@ -44,8 +44,12 @@ class GlarePoint:
     theta_deg: float
     elevation_deg: float
     scattering_angle_deg: float
-    u: Optional[float]
-    v: Optional[float]
+    u: float
+    v: float
+    uv: Tuple[float, float]
+    status: Literal["on_drop", "off_cap", "substrate"]
+    go_visible: bool
+    path: List[List[float]]
     m: float
     p: int
     q: int
@@ -208,6 +212,7 @@ def orders(
     *,
     elevation_deg: Optional[Real] = 0.0,
     side: str = "right",
+    contact_angle_deg: Optional[float] = None,
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",
@@ -224,6 +229,7 @@ def orders(
     *,
     elevation_deg: Optional[Real] = 0.0,
     side: str = "right",
+    contact_angle_deg: Optional[float] = None,
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",
@@ -355,3 +361,43 @@ def airy(p: int, m: float, x: float, angles_deg: Real, *, maxima: int = 3) -> Ai
 
 def airy_ai(x: Real) -> Tuple[FloatOut, FloatOut]:
     """Ai(x) and Ai'(x)."""
+
+def recommend(
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    alignment_tolerance_deg: float = 2.0,
+    box_points: int = 21,
+    elevation_curve_deg: Tuple[float, float] = (0.0, 60.0),
+    elevation_step_deg: float = 0.5,
+) -> Dict[str, Any]:
+    """Where to put the lateral lights in (θ, Φ): the dict `glare recommend --json` prints."""
+
+def ellipsoid_forward(
+    aspect: float,
+    rotation_deg: float = 0.0,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    vertical_half_axis_mm: Optional[float] = None,
+    contour_points: int = 360,
+) -> Dict[str, Any]:
+    """Glare points, Δ and contour of an ellipsoidal drop (paper Appendix A); contour_px is (N, 2)."""
+
+def ellipsoid_delta(
+    aspect: Real,
+    rotation_deg: Real,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    vertical_half_axis_mm: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Δ and height per light over broadcast (A, φ); NaN where a light has no glare point."""
+
+def ellipsoid_inverse(
+    delta_px: Dict[str, Real],
+    height_px: Optional[Dict[str, Real]] = None,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    pixel_error_px: float = 0.5,
+    aspect_max: float = 2.0,
+    vertical_half_axis_mm: Optional[float] = None,
+) -> Dict[str, Any]:
+    """(A, φ) from measured Δ (one frame: the full result; arrays: one solution per frame)."""

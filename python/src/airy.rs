@@ -67,6 +67,15 @@ pub fn airy(
     let angles = reals("angles_deg", angles_deg)?;
     let shape = angles.shape();
     let list = angles.to_vec();
+    for &t in &list {
+        if !(t.is_finite() && t > 0.0 && t < 180.0) {
+            return Err(crate::convert::invalid(
+                "angles_deg",
+                t,
+                "scattering angles in (0°, 180°) (the Airy form needs sin θ > 0)",
+            ));
+        }
+    }
     let (bow, amplitudes, errors, peaks, shift, width) = py
         .detach(|| -> glare::Result<_> {
             let bow = AiryRainbow::new(p, m, x)?;
@@ -119,11 +128,16 @@ pub fn airy(
 pub fn airy_ai<'py>(py: Python<'py>, x: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
     let xs = reals("x", x)?;
     let shape = xs.shape();
-    let values = xs
-        .to_vec()
-        .iter()
-        .map(|&v| lib::airy_ai(v))
-        .collect::<glare::Result<Vec<(f64, f64)>>>()
+    let list = xs.to_vec();
+    if let Some(bad) = list.iter().find(|v| !v.is_finite()) {
+        return Err(crate::convert::invalid("x", bad, "finite real numbers"));
+    }
+    let values = py
+        .detach(|| {
+            list.iter()
+                .map(|&v| lib::airy_ai(v))
+                .collect::<glare::Result<Vec<(f64, f64)>>>()
+        })
         .or_py()?;
     let ai = real_out(py, &shape, values.iter().map(|v| v.0).collect())?;
     let aip = real_out(py, &shape, values.iter().map(|v| v.1).collect())?;

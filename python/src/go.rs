@@ -5,8 +5,9 @@ use crate::convert::{
     array1, broadcast_shape, broadcast_to, integers, invalid, real_out, reals, OrPy, Values,
 };
 use crate::medium::Media;
-use glare::geometry::{LightPosition, Side};
+use glare::geometry::{LightPosition, Side, SphericalCap};
 use glare::go::{self, GoOptions};
+use glare::rig::RigGlarePoint;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
@@ -105,10 +106,20 @@ pub struct GlarePoint {
     /// Scattering angle Θ between the light and the camera: cos Θ = cos θ cos Φ, degrees.
     pub scattering_angle_deg: f64,
     /// Image-plane position (u, v) = w·ê in drop radii, as the camera sees the picture (u to the
-    /// right, v up; ê the trace of the scattering plane, toward the light's side). None on the
-    /// camera axis (Θ = 0° or 180°), where the glare points are rings.
-    pub u: Option<f64>,
-    pub v: Option<f64>,
+    /// right, v up; ê the trace of the scattering plane, toward the light's side). On the camera
+    /// axis (Θ = 0° or 180°) the glare points are rings; (u, v) is then the ring's point on the
+    /// light's side of the horizontal plane (glare::rig::scattering_plane).
+    pub u: f64,
+    pub v: f64,
+    /// "on_drop", "off_cap" (the ray's reflection or entry point lies below the contact line of
+    /// the sessile cap) or "substrate" (a chord meets the substrate, or the light stands below
+    /// it); always "on_drop" on a free sphere (contact_angle_deg=None).
+    pub status: String,
+    /// GO's own visibility as on a free sphere; `visible` is this and being on the drop.
+    pub go_visible: bool,
+    /// Entry, internal-reflection and exit points (the p = 0 reflection point) in the rig frame,
+    /// drop radii: a list of (x, y, z).
+    pub path: Vec<[f64; 3]>,
     /// Real relative index used.
     pub m: f64,
     /// Debye order: chords travelled inside (0 = external reflection).
@@ -139,9 +150,15 @@ pub struct GlarePoint {
 
 #[pymethods]
 impl GlarePoint {
+    /// (u, v), drop radii.
+    #[getter]
+    fn uv(&self) -> (f64, f64) {
+        (self.u, self.v)
+    }
+
     fn __repr__(&self) -> String {
         format!(
-            "GlarePoint(theta_deg={}, p={}, q={}, k={}, w={:.6}, relative_intensity={}, visible={}, divergent={})",
+            "GlarePoint(theta_deg={}, p={}, q={}, k={}, w={:.6}, relative_intensity={}, visible={}, status={}, divergent={})",
             self.theta_deg,
             self.p,
             self.q,
@@ -151,23 +168,28 @@ impl GlarePoint {
                 .map(|v| format!("{v:.4e}"))
                 .unwrap_or_else(|| "None".into()),
             if self.visible { "True" } else { "False" },
+            self.status,
             if self.divergent { "True" } else { "False" },
         )
     }
 }
 
-fn point(light: &LightPosition, m: f64, g: go::GlarePoint) -> GlarePoint {
-    let uv = light
-        .scattering_plane()
-        .ok()
-        .map(|plane| plane.image_position(g.w));
+fn point(
+    light: &LightPosition,
+    placed: &glare::rig::RigGlarePoints,
+    r: &RigGlarePoint,
+) -> GlarePoint {
+    let g = &r.go;
     GlarePoint {
         theta_deg: light.azimuth_deg,
         elevation_deg: light.elevation_deg,
-        scattering_angle_deg: light.scattering_angle_deg(),
-        u: uv.map(|p| p[0]),
-        v: uv.map(|p| p[1]),
-        m,
+        scattering_angle_deg: placed.scattering_angle_deg,
+        u: r.uv[0],
+        v: r.uv[1],
+        status: r.status.as_str().to_string(),
+        go_visible: r.go_visible,
+        path: r.path.clone(),
+        m: placed.m_relative,
         p: g.p,
         q: g.q,
         k: g.k,
@@ -183,23 +205,25 @@ fn point(light: &LightPosition, m: f64, g: go::GlarePoint) -> GlarePoint {
     }
 }
 
-/// orders(theta_deg, wavelength_nm=None, *, elevation_deg=0.0, side="right", index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=False)
+/// orders(theta_deg, wavelength_nm=None, *, elevation_deg=0.0, side="right", contact_angle_deg=None, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=False)
 /// --
 ///
 /// Every glare point of orders p = 0..pmax that a light at azimuth `theta_deg`, elevation
 /// `elevation_deg` (Φ, tilt above the horizontal plane of camera and backlight) and `side`
 /// ("right"/"left" of the picture) makes, by geometrical optics (paper Eqs. 1–3; intensity =
 /// Fresnel × divergence factor) at the scattering angle cos Θ = cos θ cos Φ; each point carries
-/// its image-plane position (u, v). m is the real relative index `index`, or comes from the
+/// its image-plane position (u, v), its ray path and its status on a sessile drop (a spherical
+/// cap of contact angle `contact_angle_deg` on a horizontal substrate, paper section 4.1; None:
+/// a free sphere), as `glare orders --elevation --side --contact-angle` does. m is the real relative index `index`, or comes from the
 /// vacuum wavelength(s) `wavelength_nm` and the media. `theta_deg`, `elevation_deg` and the
 /// wavelength/index may be arrays; they are broadcast and the points of every element are
 /// returned in C order, each carrying its theta_deg, elevation_deg and m.
 ///
 /// Returns a list of GlarePoint records, or with as_arrays=True a dict of 1-D numpy arrays (one
 /// entry per point; NaN marks what the record gives as None: tau_prime_deg of a ray that cannot
-/// refract in, the intensities of a divergent point, u and v on the camera axis).
+/// refract in, the intensities of a divergent point; `status` is an array of str; no `path`).
 #[pyfunction]
-#[pyo3(signature = (theta_deg, wavelength_nm=None, *, elevation_deg=None, side="right", index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=false))]
+#[pyo3(signature = (theta_deg, wavelength_nm=None, *, elevation_deg=None, side="right", contact_angle_deg=None, index=None, medium="water-iapws", surrounding="air", temperature_c=20.0, pmax=10, threshold=1e-3, divergence_tolerance_deg=0.1, as_arrays=false))]
 #[allow(clippy::too_many_arguments)]
 pub fn orders(
     py: Python<'_>,
@@ -207,6 +231,7 @@ pub fn orders(
     wavelength_nm: Option<&Bound<'_, PyAny>>,
     elevation_deg: Option<&Bound<'_, PyAny>>,
     side: &str,
+    contact_angle_deg: Option<f64>,
     index: Option<&Bound<'_, PyAny>>,
     medium: &str,
     surrounding: &str,
@@ -222,6 +247,13 @@ pub fn orders(
         None => Values::Scalar(0.0),
     };
     let side = Side::parse("side", side).or_py()?;
+    let cap = contact_angle_deg
+        .map(|g| {
+            glare::scene::limits::contact_angle_deg("contact_angle_deg", g)
+                .and_then(SphericalCap::new)
+        })
+        .transpose()
+        .or_py()?;
     let (m, _) = resolve_index(py, wavelength_nm, index, medium, surrounding, temperature_c)?;
     let opts = options(pmax, threshold, divergence_tolerance_deg)?;
     let shape = broadcast_shape(
@@ -248,9 +280,11 @@ pub fn orders(
                 .par_iter()
                 .zip(ms.par_iter())
                 .map(|(light, &m)| {
-                    go::glare_points(m, light.scattering_angle_deg(), &opts).map(|pts| {
-                        pts.into_iter()
-                            .map(|g| point(light, m, g))
+                    glare::rig::glare_points(m, light, cap.as_ref(), &opts).map(|placed| {
+                        placed
+                            .glare_points
+                            .iter()
+                            .map(|r| point(light, &placed, r))
                             .collect::<Vec<_>>()
                     })
                 })
@@ -269,8 +303,8 @@ pub fn orders(
     dict.set_item("theta_deg", col(&|g| g.theta_deg))?;
     dict.set_item("elevation_deg", col(&|g| g.elevation_deg))?;
     dict.set_item("scattering_angle_deg", col(&|g| g.scattering_angle_deg))?;
-    dict.set_item("u", col(&|g| g.u.unwrap_or(nan)))?;
-    dict.set_item("v", col(&|g| g.v.unwrap_or(nan)))?;
+    dict.set_item("u", col(&|g| g.u))?;
+    dict.set_item("v", col(&|g| g.v))?;
     dict.set_item("m", col(&|g| g.m))?;
     dict.set_item("w", col(&|g| g.w))?;
     dict.set_item("tau_deg", col(&|g| g.tau_deg))?;
@@ -306,6 +340,10 @@ pub fn orders(
             .unbind()
     };
     dict.set_item("visible", bools(&|g| g.visible))?;
+    dict.set_item("go_visible", bools(&|g| g.go_visible))?;
+    let status: Vec<&str> = points.iter().map(|g| g.status.as_str()).collect();
+    let numpy_mod = py.import("numpy")?;
+    dict.set_item("status", numpy_mod.call_method1("array", (status,))?)?;
     dict.set_item("divergent", bools(&|g| g.divergent))?;
     Ok(dict.into_any().unbind())
 }

@@ -9,10 +9,12 @@
 mod airy;
 mod convert;
 mod debye;
+mod ellipsoid;
 mod go;
 mod image;
 mod medium;
 mod mie;
+mod rig;
 mod scene;
 
 use pyo3::prelude::*;
@@ -36,6 +38,10 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(image::image, module)?)?;
     module.add_function(wrap_pyfunction!(airy::airy, module)?)?;
     module.add_function(wrap_pyfunction!(airy::airy_ai, module)?)?;
+    module.add_function(wrap_pyfunction!(rig::recommend, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_forward, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_delta, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_inverse, module)?)?;
     module.add_function(wrap_pyfunction!(scene::run_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::default_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::study, module)?)?;

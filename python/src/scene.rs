@@ -48,6 +48,18 @@ fn read(source: Source) -> PyResult<(String, String)> {
     }
 }
 
+/// The scene given as a path or TOML text, or `default()` for None.
+pub fn load_scene(scene: Option<&Bound<'_, PyAny>>, default: fn() -> Scene) -> PyResult<Scene> {
+    match scene {
+        None => Ok(default()),
+        Some(obj) if obj.is_none() => Ok(default()),
+        Some(obj) => {
+            let (text, origin) = read(source("scene", obj)?)?;
+            Scene::from_toml(&text, &origin).or_py()
+        }
+    }
+}
+
 /// default_scene()
 /// --
 ///
@@ -77,14 +89,7 @@ pub fn run_scene(
     out: Option<PathBuf>,
 ) -> PyResult<Py<PyAny>> {
     let started = std::time::Instant::now();
-    let scene = match scene {
-        None => Scene::paper_rig(),
-        Some(obj) if obj.is_none() => Scene::paper_rig(),
-        Some(obj) => {
-            let (text, origin) = read(source("scene", obj)?)?;
-            Scene::from_toml(&text, &origin).or_py()?
-        }
-    };
+    let scene = load_scene(scene, Scene::paper_rig)?;
     let json = py
         .detach(|| -> glare::Result<serde_json::Value> {
             let mut result = glare::study::run_scene(&scene)?;

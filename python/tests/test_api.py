@@ -90,8 +90,49 @@ def test_orders_of_an_elevated_light_in_the_image_plane():
     assert all(p.v == 0.0 for p in glare.orders(theta, 632.0))
     grid = glare.orders(120.0, 632.0, elevation_deg=np.array([0.0, 15.0, 30.0]), as_arrays=True)
     assert set(grid["elevation_deg"]) == {0.0, 15.0, 30.0} and not np.any(np.isnan(grid["u"]))
-    axis = glare.orders(180.0, 632.0, as_arrays=True)
-    assert np.all(np.isnan(axis["u"]))
+    # on the camera axis the glare points are rings: (u, v) is the ring's point on the light's
+    # side of the horizontal plane
+    for side, sign in (("right", 1.0), ("left", -1.0)):
+        axis = glare.orders(180.0, 632.0, side=side, as_arrays=True)
+        assert np.all(np.abs(axis["v"]) < 1e-12)
+        assert np.allclose(axis["u"], sign * axis["w"], rtol=0, atol=1e-12)
+    assert set(axis["status"]) == {"on_drop"} and axis["go_visible"].dtype == np.bool_
+
+
+def _normal(theta, phi, sigma=1.0):
+    t, f = math.radians(theta), math.radians(phi)
+    s = np.array([-math.cos(t) * math.cos(f), sigma * math.sin(t) * math.cos(f), math.sin(f)])
+    return (np.array([1.0, 0.0, 0.0]) + s) / np.linalg.norm(np.array([1.0, 0.0, 0.0]) + s)
+
+
+def test_orders_on_a_sessile_drop():
+    # a cap of contact angle γ on a horizontal substrate at z = cos γ (drop radii): the p = 0
+    # point (at the bisecting normal n) is on the drop iff n_z ≥ cos γ (paper section 4.1)
+    gamma = 80.0
+    flat = glare.orders(95.0, 632.0, contact_angle_deg=gamma)
+    p0 = [p for p in flat if p.p == 0][0]
+    assert p0.status == "off_cap" and p0.go_visible and not p0.visible
+    assert abs(p0.path[0][2] - _normal(95.0, 0.0)[2]) < 1e-12
+    for phi in (30.0, 45.0, 60.0):
+        p0 = [p for p in glare.orders(95.0, 632.0, elevation_deg=phi, contact_angle_deg=gamma) if p.p == 0][0]
+        on = _normal(95.0, phi)[2] >= math.cos(math.radians(gamma))
+        assert (p0.status == "on_drop") == on, phi
+        assert p0.visible == on and p0.uv == (p0.u, p0.v)
+        assert np.allclose(p0.path[0], _normal(95.0, phi), atol=1e-12)
+    # the paper's rig (θ = 95°, Φ = 45°, γ = 80°) shows its p = 0 points; a free sphere shows all
+    free = glare.orders(95.0, 632.0, elevation_deg=45.0)
+    assert all(p.status == "on_drop" and p.visible == p.go_visible for p in free)
+    # a light below the substrate (Φ < 0) loses everything to it
+    low = glare.orders(95.0, 632.0, elevation_deg=-10.0, contact_angle_deg=gamma, as_arrays=True)
+    assert set(low["status"]) == {"substrate"} and not low["visible"].any()
+    # arrays carry the status per point and agree with the records
+    table = glare.orders(95.0, 632.0, elevation_deg=np.array([0.0, 45.0]), contact_angle_deg=gamma, as_arrays=True)
+    recs = glare.orders(95.0, 632.0, elevation_deg=np.array([0.0, 45.0]), contact_angle_deg=gamma)
+    assert list(table["status"]) == [r.status for r in recs]
+    assert np.array_equal(table["visible"], [r.visible for r in recs])
+    for bad in (0.0, 180.0, float("nan")):
+        with pytest.raises(glare.GlareError, match="contact_angle_deg"):
+            glare.orders(95.0, 632.0, contact_angle_deg=bad)
 
 
 def test_orders_divergent_at_the_rainbow():

@@ -32,7 +32,16 @@ def test_run_scene_from_toml_text_matches_the_library_numbers():
     bows = {b["p"]: b["theta_deg"] for b in red["rainbows"]}
     assert bows[2] == glare.rainbow(2, 632.0).theta_deg
     at = red["glare_points_at_azimuth"]
-    ours = glare.orders(red["azimuth_deg"], 632.0, pmax=r["scene"]["study"]["pmax"])
+    # the default rig's lights stand at Φ = 45°: GO at the scattering angle cos Θ = cos θ cos Φ
+    assert red["elevation_deg"] == 45.0
+    ours = glare.orders(
+        red["azimuth_deg"],
+        632.0,
+        elevation_deg=red["elevation_deg"],
+        side=red["side"],
+        pmax=r["scene"]["study"]["pmax"],
+    )
+    assert abs(ours[0].scattering_angle_deg - red["scattering_angle_deg"]) < 1e-12
     assert [(g["p"], g["w"]) for g in at] == [(g.p, g.w) for g in ours]
     assert red["wave"] is None  # images = false: no wave optics computed
     json.dumps(r)  # plain Python objects
@@ -73,9 +82,9 @@ def test_run_scene_default_rig_with_images():
     wave = red["wave"]
     assert wave["mie_terms"] > 10_000 and len(wave["panels"]) == 2  # light azimuth + optimal
     panel = wave["panels"][0]
-    assert panel["theta0_deg"] == red["azimuth_deg"] == 95.0
+    assert panel["theta0_deg"] == red["scattering_angle_deg"]  # Θ of the light at θ = 95°, Φ = 45°
     assert panel["relative_error_estimate"] < 1e-5 and panel["peaks"]
     # the panel's image peaks are the ones glare.image finds at the same settings
-    img = glare.image(95.0, wave["x"], glare.sphere(2.0, 632.0).m, 3.6)
+    img = glare.image(red["scattering_angle_deg"], wave["x"], glare.sphere(2.0, 632.0).m, 3.6)
     brightest = max(panel["peaks"], key=lambda p: p["relative"])
     assert abs(brightest["w"] - max(img.peaks, key=lambda p: p.intensity).w) < 0.01
