@@ -29,25 +29,41 @@
 //! Gaussian curvature at the point and the Fresnel-free GO cross-section dσ/dΩ;
 //! [`EllipsoidDrop::contour_polyline_px`] gives the contour as a polyline in sensor pixels.
 //!
+//! # Stable entry points (used by the renderer for synthetic frames)
+//! [`EllipsoidRig::from_scene`] (a scene; sessile when `droplet.contact_angle_deg` is set),
+//! [`EllipsoidRig::drop`] → [`EllipsoidDrop`] (`body()` for points, normals, curvature and
+//! [`Ellipsoid::ray_intersections`]; `on_drop`, `ray_blocked`, `contour_polyline_px`),
+//! [`EllipsoidRig::forward`] → [`ForwardResult`] (its JSON keys are the CLI's contract),
+//! [`InverseSolver::new`] once per rig then [`InverseSolver::solve`] per frame, [`sweep`],
+//! [`run_study`]. Lengths in mm in the rig frame of `crate::geometry` (drop centre at the origin,
+//! camera on +x, z up); sensor positions in pixels from the principal point (u right, v up).
+//!
 //! # Inverse ([`InverseSolver`], [`inverse`])
 //! From measured Δ of two (or more) p = 0 glare points, optionally with their heights, the
-//! least-squares (A, φ) over A ∈ [1, A_max], φ modulo 180°; every distinct solution that fits,
+//! least-squares (A, φ) over A ∈ [1, A_max] (f1 the longer horizontal axis, |f2| the scene's
+//! radius: a drop narrower than that radius along f1 needs a scene with the smaller radius), φ modulo 180°; every distinct solution that fits,
 //! the residual (the test of the ellipsoid assumption when there are more values than unknowns),
 //! and the uncertainty from a pixel error through the Jacobian.
 //!
-//! # Sweeps ([`sweep`])
-//! Δ against φ, one curve per A, for each light: paper Figs. 15 and 17.
+//! # Sweeps ([`sweep`]) and figures ([`run_study`], [`study_plots`])
+//! Δ against φ, one curve per A, for each light: paper Figs. 15 and 17. A study file
+//! ([`EllipsoidStudy`], `studies/ellipsoid.toml`) gives Figs. 13–17: camera views
+//! ([`fig13_views`]), geometry and Δ ([`fig14_geometry`]), top view with the beams
+//! ([`fig16_top_view`]), the sweeps.
 
 mod body;
 mod drop;
+mod figures;
 mod inverse;
 mod reflect;
 mod rig;
+mod study;
 mod sweep;
 mod transmit;
 
 pub use body::{tangent_basis, Ellipsoid};
 pub use drop::{ContourBox, EllipsoidDrop, EllipsoidShape, Substrate};
+pub use figures::{fig13_views, fig14_geometry, fig16_top_view, light_colour};
 pub use inverse::{
     inverse, InverseOptions, InverseResult, InverseSolver, Measurement, Solution, Uncertainty,
 };
@@ -57,7 +73,11 @@ pub use reflect::{
 };
 pub use rig::{
     Backlight, ContourSummary, EllipsoidRig, EllipsoidSummary, ForwardOptions, ForwardResult,
-    GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary,
+    GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary, CONTOUR_POINTS_RANGE,
+};
+pub use study::{
+    run_study, study_plots, CurveExtremes, EllipsoidStudy, EllipsoidStudyResult, GridSpec,
+    ShapeSpec, StudyPlot, ViewsSpec,
 };
 pub use sweep::{sweep, sweep_figures, SweepCurve, SweepLight, SweepResult, MAX_SWEEP_POINTS};
 pub use transmit::{refract, solve_transmission, transmission_cross_section, Transmission};
