@@ -62,6 +62,17 @@ pub fn crosstalk_metric(
     corrector: &Corrector,
     light: &str,
 ) -> Result<CrosstalkMetric> {
+    crosstalk_metric_with_progress(recording, matrix, corrector, light, &|| {})
+}
+
+/// [`crosstalk_metric`], calling `progress` once per frame visited (for a progress bar).
+pub fn crosstalk_metric_with_progress(
+    recording: &Recording,
+    matrix: &TransferMatrix,
+    corrector: &Corrector,
+    light: &str,
+    progress: &(dyn Fn() + Sync),
+) -> Result<CrosstalkMetric> {
     let li = matrix.light_index(light)?;
     let kb = (0..matrix.channels().len())
         .max_by(|&a, &b| matrix.normalized()[a][li].total_cmp(&matrix.normalized()[b][li]))
@@ -114,6 +125,7 @@ pub fn crosstalk_metric(
             FrameInput::Read(Err(e)) => Err(e.to_string()),
             FrameInput::Skipped => return,
         };
+        progress();
         rows.lock().unwrap_or_else(|p| p.into_inner()).push((
             frame.file_index,
             frame.page,
@@ -242,19 +254,6 @@ pub fn crosstalk_figure(metric: &CrosstalkMetric) -> Figure {
             name_color(l, i),
         ));
     }
-    // whole decades, so that the log ticks fall on powers of ten
-    let positive = metric
-        .frames
-        .iter()
-        .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
-        .filter(|v| v.is_finite() && *v > 0.0);
-    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
-    if lo <= hi {
-        fig.y_range = Some((
-            10f64.powf(lo.log10().floor()),
-            10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
-        ));
-    }
     mark_clipped(&mut fig, metric);
     fig
 }
@@ -297,6 +296,19 @@ pub fn crosstalk_ratio_figure(metric: &CrosstalkMetric) -> Figure {
         pts(|m| m.residual_crosstalk),
         color,
     ));
+    // whole decades, so that the log ticks fall on powers of ten
+    let positive = metric
+        .frames
+        .iter()
+        .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
+        .filter(|v| v.is_finite() && *v > 0.0);
+    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+    if lo <= hi {
+        fig.y_range = Some((
+            10f64.powf(lo.log10().floor()),
+            10f64.powf(hi.log10().ceil().max(lo.log10().floor() + 1.0)),
+        ));
+    }
     mark_clipped(&mut fig, metric);
     fig
 }
