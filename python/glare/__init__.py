@@ -35,6 +35,7 @@ from ._glare import (  # noqa: F401
     __version__,
     airy,
     airy_ai,
+    correct_frame,
     debye,
     default_scene,
     efficiencies,
@@ -54,6 +55,7 @@ from ._glare import (  # noqa: F401
     size_parameter,
     sphere,
     study,
+    transfer_matrix,
 )
 
 __all__ = [
@@ -72,6 +74,7 @@ __all__ = [
     "__version__",
     "airy",
     "airy_ai",
+    "correct_frame",
     "debye",
     "default_scene",
     "efficiencies",
@@ -91,4 +94,5 @@ __all__ = [
     "size_parameter",
     "sphere",
     "study",
+    "transfer_matrix",
 ]

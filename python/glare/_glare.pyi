@@ -401,3 +401,22 @@ def ellipsoid_inverse(
     vertical_half_axis_mm: Optional[float] = None,
 ) -> Dict[str, Any]:
     """(A, φ) from measured Δ (one frame: the full result; arrays: one solution per frame)."""
+
+def transfer_matrix(
+    matrix: Union[str, "os.PathLike[str]", Dict[str, Any], npt.ArrayLike],
+    *,
+    lights: Optional[Sequence[str]] = None,
+    channels: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """The transfer matrix T and its correction C (paper Eqs. 11–13), as the matrix file's dict."""
+
+def correct_frame(
+    frame: npt.NDArray[Any],
+    matrix: Union[str, "os.PathLike[str]", Dict[str, Any], npt.ArrayLike],
+    *,
+    lights: Optional[Sequence[str]] = None,
+    dark: Optional[Real] = None,
+    saturation: Optional[int] = None,
+    float: bool = False,
+) -> Dict[str, Any]:
+    """One image per light from an RGB frame (H, W, 3) uint8/uint16: l = C·(I − dark), mask, stats."""

@@ -7,6 +7,7 @@
 //! and tests without Python.
 
 mod airy;
+mod colour;
 mod convert;
 mod debye;
 mod ellipsoid;
@@ -39,6 +40,8 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(airy::airy, module)?)?;
     module.add_function(wrap_pyfunction!(airy::airy_ai, module)?)?;
     module.add_function(wrap_pyfunction!(rig::recommend, module)?)?;
+    module.add_function(wrap_pyfunction!(colour::transfer_matrix, module)?)?;
+    module.add_function(wrap_pyfunction!(colour::correct_frame, module)?)?;
     module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_forward, module)?)?;
     module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_delta, module)?)?;
     module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_inverse, module)?)?;
