@@ -68,6 +68,14 @@ enum Command {
     /// Error against number of terms / run time.
     #[command(after_help = "Example:\n  glare convergence mie --x 1000 --m 1.33 --plot conv.png")]
     Convergence(cli::convergence::ConvergenceArgs),
+    /// Synthetic RGB frames of the rig as its camera records them, with a truth file per frame.
+    #[command(
+        after_help = "Examples:\n  glare render --out frames\n  glare render --out seq --frames 12 --aspect 1.25 --rotation-deg 0:165 --elevation-deg 45 --azimuth-deg 95"
+    )]
+    Render(cli::render::RenderArgs),
+    /// Measure recordings: contour, glare points per light, Δ, (A, φ), flags, per frame.
+    #[command(after_help = "Example:\n  glare measure --input frames --out measured --json")]
+    Measure(cli::measure::MeasureArgs),
     /// Colour crosstalk matrix T from LED spectra and camera curves (ASC, paper Eqs. 11–13).
     #[command(
         after_help = "Example:\n  glare crosstalk --lights blue=references/spectra/blue_455.csv,green=references/spectra/green_521.csv,red=references/spectra/red_632.csv --camera references/spectra/camera_rgb.csv --lens references/spectra/lens_apo.csv --out T.json"
@@ -118,6 +126,8 @@ fn main() {
         Command::Debye(args) => cli::debye::run(args),
         Command::Image(args) => cli::image::run(args),
         Command::Bench(args) => cli::bench::run(args),
+        Command::Render(args) => cli::render::run(args),
+        Command::Measure(args) => cli::measure::run(args),
         Command::Study(args) => cli::study::run(args),
         Command::Crosstalk(args) => cli::crosstalk::run(args),
         Command::Calibrate(args) => cli::calibrate::run(args),
