@@ -44,8 +44,12 @@ class GlarePoint:
     theta_deg: float
     elevation_deg: float
     scattering_angle_deg: float
-    u: Optional[float]
-    v: Optional[float]
+    u: float
+    v: float
+    uv: Tuple[float, float]
+    status: Literal["on_drop", "off_cap", "substrate"]
+    go_visible: bool
+    path: List[List[float]]
     m: float
     p: int
     q: int
@@ -131,6 +135,24 @@ class DebyeResult:
     terms: int
     model: str
 
+class AiryResult:
+    p: int
+    m: float
+    x: float
+    rainbow_deg: float
+    shift_deg: float
+    width_deg: float
+    angles_deg: FloatOut
+    z: FloatOut
+    s1: ComplexOut
+    s2: ComplexOut
+    s1_corrected: ComplexOut
+    s2_corrected: ComplexOut
+    error_par: FloatOut
+    error_perp: FloatOut
+    maxima: List[Dict[str, Any]]
+    model: str
+
 class ImagePeak:
     w: float
     intensity: float
@@ -190,6 +212,7 @@ def orders(
     *,
     elevation_deg: Optional[Real] = 0.0,
     side: str = "right",
+    contact_angle_deg: Optional[float] = None,
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",
@@ -206,6 +229,7 @@ def orders(
     *,
     elevation_deg: Optional[Real] = 0.0,
     side: str = "right",
+    contact_angle_deg: Optional[float] = None,
     index: Optional[Real] = None,
     medium: str = "water-iapws",
     surrounding: str = "air",
@@ -215,6 +239,21 @@ def orders(
     divergence_tolerance_deg: float = 0.1,
     as_arrays: Literal[True],
 ) -> Dict[str, np.ndarray]: ...
+def orders_wave(
+    theta_deg: float,
+    wavelength_nm: float,
+    *,
+    diameter_mm: float = 2.0,
+    half_aperture_deg: float = 3.6,
+    medium: str = "water-iapws",
+    surrounding: str = "air",
+    temperature_c: float = 20.0,
+    pmax: int = 10,
+    threshold: float = 1e-3,
+    divergence_tolerance_deg: float = 0.1,
+) -> Dict[str, Any]:
+    """Per-order glare-point images at θ ranked by their peak, GO beside them (glare orders --wave)."""
+
 def rainbow(
     p: Orders,
     wavelength_nm: Optional[Real] = None,
@@ -316,3 +355,68 @@ def run_scene(
 
 def study(study: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
     """Computes a figure study (path or TOML text) and returns its result."""
+
+def airy(p: int, m: float, x: float, angles_deg: Real, *, maxima: int = 3) -> AiryResult:
+    """Airy theory of the rainbow of order p at the angles, with error estimates against Debye."""
+
+def airy_ai(x: Real) -> Tuple[FloatOut, FloatOut]:
+    """Ai(x) and Ai'(x)."""
+
+def recommend(
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    *,
+    alignment_tolerance_deg: float = 2.0,
+    box_points: int = 21,
+    elevation_curve_deg: Tuple[float, float] = (0.0, 60.0),
+    elevation_step_deg: float = 0.5,
+) -> Dict[str, Any]:
+    """Where to put the lateral lights in (θ, Φ): the dict `glare recommend --json` prints."""
+
+def ellipsoid_forward(
+    aspect: float,
+    rotation_deg: float = 0.0,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    vertical_half_axis_mm: Optional[float] = None,
+    contour_points: int = 360,
+) -> Dict[str, Any]:
+    """Glare points, Δ and contour of an ellipsoidal drop (paper Appendix A); contour_px is (N, 2)."""
+
+def ellipsoid_delta(
+    aspect: Real,
+    rotation_deg: Real,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    vertical_half_axis_mm: Optional[float] = None,
+) -> Dict[str, Any]:
+    """Δ and height per light over broadcast (A, φ); NaN where a light has no glare point."""
+
+def ellipsoid_inverse(
+    delta_px: Dict[str, Real],
+    height_px: Optional[Dict[str, Real]] = None,
+    *,
+    scene: Union[None, str, "os.PathLike[str]"] = None,
+    pixel_error_px: float = 0.5,
+    aspect_max: float = 2.0,
+    vertical_half_axis_mm: Optional[float] = None,
+) -> Dict[str, Any]:
+    """(A, φ) from measured Δ (one frame: the full result; arrays: one solution per frame)."""
+
+def transfer_matrix(
+    matrix: Union[str, "os.PathLike[str]", Dict[str, Any], npt.ArrayLike],
+    *,
+    lights: Optional[Sequence[str]] = None,
+    channels: Optional[Sequence[str]] = None,
+) -> Dict[str, Any]:
+    """The transfer matrix T and its correction C (paper Eqs. 11–13), as the matrix file's dict."""
+
+def correct_frame(
+    frame: npt.NDArray[Any],
+    matrix: Union[str, "os.PathLike[str]", Dict[str, Any], npt.ArrayLike],
+    *,
+    lights: Optional[Sequence[str]] = None,
+    dark: Optional[Real] = None,
+    saturation: Optional[int] = None,
+    float: bool = False,
+) -> Dict[str, Any]:
+    """One image per light from an RGB frame (H, W, 3) uint8/uint16: l = C·(I − dark), mask, stats."""

@@ -6,12 +6,16 @@
 //! This crate is its own workspace and the only one that depends on PyO3: the main crate builds
 //! and tests without Python.
 
+mod airy;
+mod colour;
 mod convert;
 mod debye;
+mod ellipsoid;
 mod go;
 mod image;
 mod medium;
 mod mie;
+mod rig;
 mod scene;
 
 use pyo3::prelude::*;
@@ -26,12 +30,21 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(medium::size_parameter, module)?)?;
     module.add_function(wrap_pyfunction!(medium::media, module)?)?;
     module.add_function(wrap_pyfunction!(go::orders, module)?)?;
+    module.add_function(wrap_pyfunction!(go::orders_wave, module)?)?;
     module.add_function(wrap_pyfunction!(go::rainbow, module)?)?;
     module.add_function(wrap_pyfunction!(go::rainbows, module)?)?;
     module.add_function(wrap_pyfunction!(mie::mie, module)?)?;
     module.add_function(wrap_pyfunction!(mie::efficiencies, module)?)?;
     module.add_function(wrap_pyfunction!(debye::debye, module)?)?;
     module.add_function(wrap_pyfunction!(image::image, module)?)?;
+    module.add_function(wrap_pyfunction!(airy::airy, module)?)?;
+    module.add_function(wrap_pyfunction!(airy::airy_ai, module)?)?;
+    module.add_function(wrap_pyfunction!(rig::recommend, module)?)?;
+    module.add_function(wrap_pyfunction!(colour::transfer_matrix, module)?)?;
+    module.add_function(wrap_pyfunction!(colour::correct_frame, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_forward, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_delta, module)?)?;
+    module.add_function(wrap_pyfunction!(ellipsoid::ellipsoid_inverse, module)?)?;
     module.add_function(wrap_pyfunction!(scene::run_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::default_scene, module)?)?;
     module.add_function(wrap_pyfunction!(scene::study, module)?)?;
@@ -45,5 +58,6 @@ fn _glare(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<debye::DebyeResult>()?;
     module.add_class::<image::Image>()?;
     module.add_class::<image::ImagePeak>()?;
+    module.add_class::<airy::AiryResult>()?;
     Ok(())
 }
