@@ -1,6 +1,7 @@
 //! `glare`: optical design and scattering theory for colour-coded glare points.
 //!
-//! The physics follows `shared/seed/color-coded-glare-points.txt` ("the paper"); equation numbers
+//! The physics follows "Three-dimensional encoding of a gas–liquid interface by means of
+//! color-coded glare points" (Experiments in Fluids; "the paper", see `docs/PHYSICS.md`); equation numbers
 //! in comments (`// paper Eq. 2`) are that paper's. Conventions (angles, w, m, time dependence)
 //! live in [`units`] and are shared by every module; the rig's 3D frame (camera on +x, z up,
 //! lights at azimuth θ, elevation Φ and side, image plane (u, v) = (y, z), scattering angle
