@@ -7,7 +7,7 @@ use anyhow::{bail, Result};
 use clap::Args;
 use glare::geometry::SphericalCap;
 use glare::go::GoOptions;
-use glare::rig::figures::{camera_view, CameraView};
+use glare::rig::figures::light_camera_view;
 use glare::study::orders::{self as lib, OrdersOverRange, WaveQuery};
 use glare::{plot, report, GlareError};
 use serde_json::json;
@@ -139,13 +139,8 @@ pub fn run(args: OrdersArgs) -> Result<()> {
             let result =
                 lib::orders_at_light(m, &light, cap.as_ref(), &options, model, query.as_ref())?;
             if let Some(path) = &args.plot_uv {
-                let title = format!(
-                    "camera view: θ = {theta}°, Φ = {}°, {} (Θ = {:.3}°)",
-                    light.elevation_deg, light.side, result.placed.scattering_angle_deg
-                );
                 let peak_nm = args.wavelength.unwrap_or(550.0);
-                let view = CameraView::new("light", peak_nm, &result.placed);
-                let fig = camera_view(&title, &[view], cap.as_ref(), None);
+                let fig = light_camera_view(&result.placed, peak_nm, cap.as_ref());
                 common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
             }
             if args.json {

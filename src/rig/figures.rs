@@ -340,3 +340,23 @@ pub fn render_recommendation_views(rec: &Recommendation, format: ImageFormat) ->
 pub fn render_elevation_figures(rec: &Recommendation, format: ImageFormat) -> Result<Vec<u8>> {
     render_grid(&elevation_figures(rec), 2, (1800, 700), format)
 }
+
+/// What the camera sees of one light (`glare orders --plot-uv`): [`camera_view`] titled with the
+/// light's θ, Φ, side and scattering angle, coloured by `peak_nm`.
+pub fn light_camera_view(
+    points: &RigGlarePoints,
+    peak_nm: f64,
+    cap: Option<&SphericalCap>,
+) -> Figure {
+    let light = &points.light;
+    let title = format!(
+        "camera view: θ = {}°, Φ = {}°, {} (Θ = {:.3}°)",
+        light.azimuth_deg, light.elevation_deg, light.side, points.scattering_angle_deg
+    );
+    camera_view(
+        &title,
+        &[CameraView::new("light", peak_nm, points)],
+        cap,
+        None,
+    )
+}
