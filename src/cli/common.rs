@@ -52,6 +52,17 @@ pub struct MediumArgs {
 }
 
 impl MediumArgs {
+    /// The real relative index for GO and where it came from (`--index`, or λ and the media).
+    pub fn go_index(&self, index: Option<f64>, wavelength: Option<f64>) -> Result<(f64, String)> {
+        Ok(glare::study::orders::go_index(
+            index,
+            wavelength,
+            &self.medium,
+            &self.surrounding,
+            self.temperature,
+        )?)
+    }
+
     /// The relative index at the vacuum wavelength `wavelength_nm`.
     pub fn relative_index(&self, wavelength_nm: f64) -> Result<RelativeIndexValue> {
         glare::error::require_positive("wavelength", wavelength_nm)?;

@@ -73,27 +73,12 @@ pub struct OrdersArgs {
     pub tolerance: f64,
 }
 
-/// The real relative index for GO and where it came from (`--index`, or λ and the media).
-pub(crate) fn resolve_index(
-    index: Option<f64>,
-    wavelength: Option<f64>,
-    medium: &MediumArgs,
-) -> Result<(f64, String)> {
-    Ok(lib::go_index(
-        index,
-        wavelength,
-        &medium.medium,
-        &medium.surrounding,
-        medium.temperature,
-    )?)
-}
-
 pub fn run(args: OrdersArgs) -> Result<()> {
     if args.model.is_some() {
         return super::orders_model::run(&args);
     }
     let timer = Timer::start();
-    let (m, index_model) = resolve_index(args.index, args.wavelength, &args.medium)?;
+    let (m, index_model) = args.medium.go_index(args.index, args.wavelength)?;
     let options = GoOptions {
         pmax: args.pmax,
         threshold: args.threshold,

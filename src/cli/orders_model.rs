@@ -2,7 +2,7 @@
 //! chosen model or the cheapest meeting a tolerance (glare::hierarchy::answer).
 
 use super::common::{print_json, Timer};
-use super::orders::{resolve_index, OrdersArgs};
+use super::orders::OrdersArgs;
 use anyhow::{bail, Result};
 use glare::hierarchy::{answer, Selection, Sphere};
 use glare::{report, GlareError};
@@ -39,7 +39,7 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
             "--model with --wavelength NM (the size parameter needs λ)"
         ));
     };
-    let (m, index_model) = resolve_index(args.index, args.wavelength, &args.medium)?;
+    let (m, index_model) = args.medium.go_index(args.index, args.wavelength)?;
     let n_surrounding = args.medium.relative_index(wavelength)?.n_surrounding.re;
     let x = glare::units::size_parameter(args.diameter_mm, wavelength, n_surrounding)?;
     let result = answer(

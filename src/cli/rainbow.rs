@@ -3,7 +3,6 @@
 //! Airy theory per bow (rainbow_airy.rs).
 
 use crate::cli::common::{self, MediumArgs, Timer};
-use crate::cli::orders::resolve_index;
 use anyhow::Result;
 use clap::Args;
 use glare::go;
@@ -31,7 +30,7 @@ pub struct RainbowArgs {
 
 pub fn run(args: RainbowArgs) -> Result<()> {
     let timer = Timer::start();
-    let (m, index_model) = resolve_index(args.index, args.wavelength, &args.medium)?;
+    let (m, index_model) = args.medium.go_index(args.index, args.wavelength)?;
     let rainbows = go::rainbows(m, args.pmax)?;
     let edge = go::edge_ray_p1_deg(m)?;
     // The optimal azimuth exists only for m < 2; JSON null otherwise.
