@@ -30,6 +30,7 @@ pub mod measure;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod progress;
 pub mod render;
 pub mod report;
 pub mod rig;

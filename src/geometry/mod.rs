@@ -126,17 +126,10 @@ impl LightPosition {
 
     /// Checks θ and Φ; `prefix` names the light in errors (`lights[0]` → `lights[0].azimuth_deg`).
     pub fn validate(&self, prefix: &str) -> Result<()> {
-        require_in_range(
-            &format!("{prefix}.azimuth_deg"),
-            self.azimuth_deg,
-            0.0,
-            180.0,
-        )?;
-        require_in_range(
+        crate::scene::limits::azimuth_deg(&format!("{prefix}.azimuth_deg"), self.azimuth_deg)?;
+        crate::scene::limits::elevation_deg(
             &format!("{prefix}.elevation_deg"),
             self.elevation_deg,
-            -90.0,
-            90.0,
         )?;
         Ok(())
     }

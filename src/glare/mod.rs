@@ -33,6 +33,7 @@ pub use peaks::{
 pub use sources::{DebyeAmplitudes, DebyeComponentView, DebyeComponents, MieAmplitudes};
 
 use crate::error::{require_positive, GlareError, Result};
+use crate::progress::{Progress, Silent};
 use crate::spectrum::SpectralWeight;
 use crate::units::{deg_to_rad, rad_to_deg, scattering_angle_rad};
 use num_complex::Complex64;
@@ -44,11 +45,31 @@ pub trait AmplitudeSource {
     /// `(S1, S2)` (Bohren & Huffman, e^{−iωt}) at the scattering angles `theta_rad` (radians,
     /// all within [0, π]); both vectors as long as `theta_rad`.
     fn amplitudes(&self, theta_rad: &[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)>;
+
+    /// As [`AmplitudeSource::amplitudes`], reporting one unit of work per angle to `progress`
+    /// as it finishes. The default reports all at the end; sources whose cost grows with x
+    /// evaluate in chunks ([`chunked_amplitudes`]) so a long pass shows progress.
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        let out = self.amplitudes(theta_rad)?;
+        progress.work_done(theta_rad.len() as u64);
+        Ok(out)
+    }
 }
 
 impl<T: AmplitudeSource + ?Sized> AmplitudeSource for Box<T> {
     fn amplitudes(&self, theta_rad: &[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
         (**self).amplitudes(theta_rad)
+    }
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        (**self).amplitudes_tracked(theta_rad, progress)
     }
 }
 
@@ -56,6 +77,39 @@ impl<T: AmplitudeSource + ?Sized> AmplitudeSource for &T {
     fn amplitudes(&self, theta_rad: &[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
         (**self).amplitudes(theta_rad)
     }
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        (**self).amplitudes_tracked(theta_rad, progress)
+    }
+}
+
+/// Angles per chunk below which a pass is evaluated in one call (chunking would only add
+/// overhead), and the number of chunks a longer pass is split into for progress reports.
+const PROGRESS_MIN_CHUNK: usize = 4096;
+const PROGRESS_CHUNKS: usize = 64;
+
+/// `eval` over `theta_rad` in consecutive chunks, reporting each chunk to `progress`. Every
+/// angle is evaluated on its own by the Mie/Debye sums, so the result equals one call.
+pub fn chunked_amplitudes(
+    theta_rad: &[f64],
+    progress: &dyn Progress,
+    eval: impl Fn(&[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)>,
+) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+    let chunk = crate::progress::chunk_len(theta_rad.len(), PROGRESS_CHUNKS, PROGRESS_MIN_CHUNK);
+    let (mut s1, mut s2) = (
+        Vec::with_capacity(theta_rad.len()),
+        Vec::with_capacity(theta_rad.len()),
+    );
+    for part in theta_rad.chunks(chunk) {
+        let (a, b) = eval(part)?;
+        s1.extend(a);
+        s2.extend(b);
+        progress.work_done(part.len() as u64);
+    }
+    Ok((s1, s2))
 }
 
 /// An [`AmplitudeSource`] from a closure θ (rad) → (S1, S2).
@@ -90,16 +144,10 @@ impl Lens {
     /// (b/l itself differs from it by < 0.4 % for b/l < 0.1).
     pub fn half_angle_rad(&self) -> Result<f64> {
         let angle = match *self {
-            Lens::HalfAngleDeg(deg) => {
-                if !(deg.is_finite() && deg > 0.0 && deg < 90.0) {
-                    return Err(GlareError::invalid(
-                        "half_aperture_deg",
-                        deg,
-                        "an angle in (0, 90) degrees",
-                    ));
-                }
-                deg_to_rad(deg)
-            }
+            Lens::HalfAngleDeg(deg) => deg_to_rad(crate::scene::limits::half_aperture_deg(
+                "half_aperture_deg",
+                deg,
+            )?),
             Lens::Aperture {
                 diameter_mm,
                 distance_mm,
@@ -154,21 +202,7 @@ pub fn default_w_grid() -> Vec<f64> {
 
 /// A uniform w grid `start, start+step, …` up to `stop` (inclusive within rounding).
 pub fn w_grid(start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
-    crate::error::require_finite("w start", start)?;
-    crate::error::require_finite("w stop", stop)?;
-    require_positive("w step", step)?;
-    if stop < start {
-        return Err(GlareError::invalid(
-            "w stop",
-            stop,
-            format!(">= start {start}"),
-        ));
-    }
-    let n = ((stop - start) / step + 1e-9).floor() as usize;
-    if n > 10_000_000 {
-        return Err(GlareError::invalid("w grid", n + 1, "at most 10^7 points"));
-    }
-    Ok((0..=n).map(|k| start + step * k as f64).collect())
+    crate::scene::limits::w_grid("w", start, stop, step)
 }
 
 /// What to image and how accurately.
@@ -229,13 +263,7 @@ impl ImageSetup {
                 format!("a finite number in [-{MAX_ABS_W}, {MAX_ABS_W}] (the droplet spans -1…1)"),
             ));
         }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(GlareError::invalid(
-                "tolerance",
-                self.tolerance,
-                "a number in (0, 1)",
-            ));
-        }
+        crate::scene::limits::relative_tolerance("tolerance", self.tolerance)?;
         if !(4..=MAX_ORDER).contains(&self.panel_order) {
             return Err(GlareError::invalid(
                 "panel_order",
@@ -382,6 +410,17 @@ pub fn initial_quadrature(setup: &ImageSetup) -> Result<(usize, usize, (f64, f64
 
 /// The image of paper Eq. 4 for `setup`, from the amplitudes of `source`.
 pub fn glare_image(setup: &ImageSetup, source: &dyn AmplitudeSource) -> Result<GlareImage> {
+    glare_image_tracked(setup, source, &Silent)
+}
+
+/// [`glare_image`] reporting its amplitude evaluations to `progress`: each quadrature pass
+/// adds its angles as work before it starts (a refinement adds another pass), and a returned
+/// image has reported all of them done.
+pub fn glare_image_tracked(
+    setup: &ImageSetup,
+    source: &dyn AmplitudeSource,
+    progress: &dyn Progress,
+) -> Result<GlareImage> {
     let (theta0, a, b) = setup.validate()?;
     let x = setup.x;
     let q = setup.panel_order;
@@ -410,7 +449,8 @@ pub fn glare_image(setup: &ImageSetup, source: &dyn AmplitudeSource) -> Result<G
         }
         let h = (b - a) / panels as f64;
         let angles = rule.angles(a, b, panels);
-        let (s1, s2) = source.amplitudes(&angles)?;
+        progress.add_work(m as u64);
+        let (s1, s2) = source.amplitudes_tracked(&angles, progress)?;
         evaluations += m;
         check_samples(&angles, &s1, "S1")?;
         check_samples(&angles, &s2, "S2")?;
@@ -577,7 +617,30 @@ pub fn spectral_image<F>(
     weight: &SpectralWeight,
     spectral_tolerance: f64,
     max_wavelengths: usize,
+    at_wavelength: F,
+) -> Result<SpectralImage>
+where
+    F: FnMut(f64) -> Result<(f64, Box<dyn AmplitudeSource>)>,
+{
+    spectral_image_tracked(
+        template,
+        weight,
+        spectral_tolerance,
+        max_wavelengths,
+        at_wavelength,
+        &Silent,
+    )
+}
+
+/// [`spectral_image`] reporting every wavelength's image to `progress` (as
+/// [`glare_image_tracked`]; each new wavelength adds its work when it starts).
+pub fn spectral_image_tracked<F>(
+    template: &ImageSetup,
+    weight: &SpectralWeight,
+    spectral_tolerance: f64,
+    max_wavelengths: usize,
     mut at_wavelength: F,
+    progress: &dyn Progress,
 ) -> Result<SpectralImage>
 where
     F: FnMut(f64) -> Result<(f64, Box<dyn AmplitudeSource>)>,
@@ -602,7 +665,7 @@ where
             let (x, source) = at_wavelength(lambda)?;
             let mut setup = template.clone();
             setup.x = x;
-            let image = glare_image(&setup, source.as_ref())?;
+            let image = glare_image_tracked(&setup, source.as_ref(), progress)?;
             evaluations += image.amplitude_evaluations;
             points_max = points_max.max(image.quadrature_points);
             per_lambda.push((lambda, x, image.error_estimate));

@@ -1,9 +1,10 @@
 //! Lorenz–Mie amplitudes and Debye-series components as [`AmplitudeSource`]s.
 
-use super::AmplitudeSource;
+use super::{chunked_amplitudes, AmplitudeSource};
 use crate::debye::{self, Component, DebyeCoefficients};
 use crate::error::Result;
 use crate::mie::{self, Coefficients, TermRule};
+use crate::progress::Progress;
 use crate::units::rad_to_deg;
 use num_complex::Complex64;
 
@@ -36,6 +37,13 @@ impl AmplitudeSource for MieAmplitudes {
             .collect();
         let amp = mie::amplitudes(&self.coefficients, &deg)?;
         Ok((amp.s1, amp.s2))
+    }
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        chunked_amplitudes(theta_rad, progress, |t| self.amplitudes(t))
     }
 }
 
@@ -83,6 +91,13 @@ impl AmplitudeSource for DebyeAmplitudes {
         )?;
         let (mut s1, mut s2) = amp.into_rows();
         Ok((s1.swap_remove(0), s2.swap_remove(0)))
+    }
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        chunked_amplitudes(theta_rad, progress, |t| self.amplitudes(t))
     }
 }
 
@@ -156,6 +171,15 @@ pub struct DebyeComponentView<'a> {
 
 impl AmplitudeSource for DebyeComponentView<'_> {
     fn amplitudes(&self, theta_rad: &[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
+        self.amplitudes_tracked(theta_rad, &crate::progress::Silent)
+    }
+    /// A cache miss evaluates every component in chunks (reported as they finish); a hit is
+    /// reported done at once.
+    fn amplitudes_tracked(
+        &self,
+        theta_rad: &[f64],
+        progress: &dyn Progress,
+    ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
         // A poisoned lock only means another thread panicked mid-update: recompute.
         let mut cache = self
             .shared
@@ -165,13 +189,30 @@ impl AmplitudeSource for DebyeComponentView<'_> {
         let hit = cache
             .as_ref()
             .is_some_and(|c| c.theta_rad.as_slice() == theta_rad);
-        if !hit {
-            let deg: Vec<f64> = theta_rad
-                .iter()
-                .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
-                .collect();
-            let amp = debye::amplitudes(&self.shared.coefficients, &self.shared.components, &deg)?;
-            let (s1, s2) = amp.into_rows();
+        if hit {
+            progress.work_done(theta_rad.len() as u64);
+        } else {
+            let k = self.shared.components.len();
+            let (mut s1, mut s2) = (vec![Vec::new(); k], vec![Vec::new(); k]);
+            let chunk = crate::progress::chunk_len(
+                theta_rad.len(),
+                super::PROGRESS_CHUNKS,
+                super::PROGRESS_MIN_CHUNK,
+            );
+            for part in theta_rad.chunks(chunk) {
+                let deg: Vec<f64> = part
+                    .iter()
+                    .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
+                    .collect();
+                let amp =
+                    debye::amplitudes(&self.shared.coefficients, &self.shared.components, &deg)?;
+                let (a, b) = amp.into_rows();
+                for (j, (a, b)) in a.into_iter().zip(b).enumerate() {
+                    s1[j].extend(a);
+                    s2[j].extend(b);
+                }
+                progress.work_done(part.len() as u64);
+            }
             *cache = Some(ComponentCache {
                 theta_rad: theta_rad.to_vec(),
                 s1,

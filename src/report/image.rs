@@ -70,6 +70,44 @@ pub fn place_image_json(out: &mut Value, placement: &LightImagePlacement) -> Res
     Ok(())
 }
 
+/// The JSON of `glare image --json` for a light of the rig: [`image_json`] with
+/// [`place_image_json`], the plan's `estimated_s` and the run's `elapsed_s`.
+pub fn light_image_json(
+    r: &ImageResult,
+    placement: &LightImagePlacement,
+    estimated_s: f64,
+    elapsed_s: f64,
+) -> Result<Value> {
+    let mut out = image_json(r)?;
+    place_image_json(&mut out, placement)?;
+    out["estimated_s"] = json!(estimated_s);
+    out["elapsed_s"] = json!(elapsed_s);
+    Ok(out)
+}
+
+/// The terminal output of `glare image`: where the image lies, then [`image_table`].
+pub fn light_image_text(
+    r: &ImageResult,
+    placement: &LightImagePlacement,
+    peaks: &crate::glare::PeakCriteria,
+    elapsed_s: f64,
+) -> String {
+    let mut out = placement_lines(placement);
+    out.push_str(&image_table(
+        r,
+        peaks.relative_floor,
+        peaks.min_separation,
+        elapsed_s,
+    ));
+    out
+}
+
+/// Writes [`image_figure`] to `path` (.png or .svg by its extension; temp + rename).
+pub fn write_image_plot(r: &ImageResult, path: &std::path::Path) -> Result<()> {
+    let bytes = plot::render(&image_figure(r), plot::format_from_path(path)?)?;
+    super::write_atomic(path, &bytes)
+}
+
 /// The light's line above the image table: where the image lies on the image plane.
 pub fn placement_lines(placement: &LightImagePlacement) -> String {
     let mut out = format!(

@@ -168,24 +168,31 @@ pub fn angle_range(
         [a, b, c] => (a, b, c),
         _ => return Err(bad()),
     };
-    azimuth_deg(&format!("{field} start"), start)?;
-    azimuth_deg(&format!("{field} stop"), stop)?;
-    let values = grid(field, start, stop, step, max_points)?;
+    let values = angle_grid(field, start, stop, step, max_points)?;
     Ok((start, stop, step, values))
 }
 
 /// start, start + step, … up to stop (stop included when within 1e-9 of a grid point), at most
-/// `max_points` values.
+/// `max_points` values. Errors name the part: `{field} start`, `{field} stop`, `{field} step`.
 pub fn grid(field: &str, start: f64, stop: f64, step: f64, max_points: usize) -> Result<Vec<f64>> {
-    if !(start.is_finite() && stop.is_finite() && step.is_finite()) || step <= 0.0 || stop < start {
+    crate::error::require_finite(&format!("{field} start"), start)?;
+    crate::error::require_finite(&format!("{field} stop"), stop)?;
+    if !(step.is_finite() && step > 0.0) {
         return Err(GlareError::invalid(
-            field,
-            format!("{start}:{stop}:{step}"),
-            "start ≤ stop and step > 0",
+            format!("{field} step"),
+            step,
+            "a finite step > 0",
+        ));
+    }
+    if stop < start {
+        return Err(GlareError::invalid(
+            format!("{field} stop"),
+            stop,
+            format!(">= start {start}"),
         ));
     }
     let span = (stop - start) / step;
-    if span.is_nan() || span >= max_points as f64 {
+    if !span.is_finite() || span >= max_points as f64 {
         return Err(GlareError::invalid(
             field,
             format!("{start}:{stop}:{step}"),
@@ -201,6 +208,55 @@ pub fn grid(field: &str, start: f64, stop: f64, step: f64, max_points: usize) ->
         ));
     }
     Ok((0..count).map(|i| start + i as f64 * step).collect())
+}
+
+/// A grid of azimuths / scattering angles in degrees: [`grid`] with start and stop each
+/// checked by [`azimuth_deg`].
+pub fn angle_grid(
+    field: &str,
+    start: f64,
+    stop: f64,
+    step: f64,
+    max_points: usize,
+) -> Result<Vec<f64>> {
+    azimuth_deg(&format!("{field} start"), start)?;
+    azimuth_deg(&format!("{field} stop"), stop)?;
+    grid(field, start, stop, step, max_points)
+}
+
+/// Image coordinates w (paper Eq. 3): finite grids, the droplet spans −1…1.
+pub fn w_grid(field: &str, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
+    grid(field, start, stop, step, MAX_GRID_POINTS)
+}
+
+/// Points of the scene's order map (`study.map_theta_deg`): 0…180° at 0.001°.
+pub const MAX_MAP_POINTS: usize = 180_001;
+
+/// Quadrature or spectral tolerance relative to a peak.
+pub fn relative_tolerance(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v > 0.0 && v < 1.0 {
+        Ok(v)
+    } else {
+        Err(GlareError::invalid(field, v, "a number in (0, 1)"))
+    }
+}
+
+/// A relative floor below which image maxima are ignored.
+pub fn peak_floor(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && (0.0..1.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(GlareError::invalid(field, v, "a number in [0, 1)"))
+    }
+}
+
+/// The distance in w within which only the highest maximum is kept.
+pub fn peak_separation(field: &str, v: f64) -> Result<f64> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(GlareError::invalid(field, v, "a distance in w ≥ 0"))
+    }
 }
 
 #[cfg(test)]

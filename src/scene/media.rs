@@ -59,6 +59,7 @@ impl Media {
         let make_surrounding = builder(surrounding)?;
         let mut models: Vec<(f64, Model, Model)> = Vec::new();
         for &t in temperatures_c {
+            super::limits::temperature_c("temperature_c", t)?;
             if models.iter().any(|m| m.0.to_bits() == t.to_bits()) {
                 continue;
             }

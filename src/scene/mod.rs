@@ -48,17 +48,7 @@ impl Droplet {
 
     /// Checks γ in (0°, 180°), γ_r in (0°, γ], and that γ_r comes with γ.
     pub fn validate_contact_angles(&self) -> Result<()> {
-        let open = |field: &str, v: f64| -> Result<()> {
-            if v.is_finite() && v > 0.0 && v < 180.0 {
-                Ok(())
-            } else {
-                Err(GlareError::invalid(
-                    field,
-                    v,
-                    "an angle in (0, 180) degrees",
-                ))
-            }
-        };
+        let open = |field: &str, v: f64| limits::contact_angle_deg(field, v).map(|_| ());
         if let Some(g) = self.contact_angle_deg {
             open("droplet.contact_angle_deg", g)?;
         }
@@ -360,9 +350,13 @@ impl Scene {
             limits::azimuth_deg(&format!("study.theta_sweep_deg[{i}]"), t)?;
         }
         let [start, stop, step] = self.study.map_theta_deg;
-        limits::azimuth_deg("study.map_theta_deg[0]", start)?;
-        crate::error::require_in_range("study.map_theta_deg[1]", stop, start, 180.0)?;
-        crate::error::require_in_range("study.map_theta_deg[2]", step, 1e-3, 180.0)?;
+        limits::angle_grid(
+            "study.map_theta_deg",
+            start,
+            stop,
+            step,
+            limits::MAX_MAP_POINTS,
+        )?;
         limits::go_pmax("study.pmax", self.study.pmax)?;
         limits::visibility_threshold(
             "study.visibility_threshold",

@@ -10,11 +10,13 @@
 use crate::debye::Component;
 use crate::error::Result;
 use crate::glare::{
-    attribute_peaks, find_peaks, glare_image, spectral_image, AmplitudeSource, DebyeAmplitudes,
-    DebyeComponents, ImageSetup, Lens, MieAmplitudes, PeakCriteria,
+    attribute_peaks, find_peaks, glare_image_tracked, spectral_image_tracked, AmplitudeSource,
+    DebyeAmplitudes, DebyeComponents, ImageSetup, Lens, MieAmplitudes, PeakCriteria,
 };
+use crate::hierarchy::{Model, COSTS};
 use crate::mie::TermRule;
-use crate::scene::Media;
+use crate::progress::{Progress, Silent};
+use crate::scene::{limits, Media};
 use crate::spectrum::{SpectralCurve, SpectralWeight};
 use crate::GlareError;
 use num_complex::Complex64;
@@ -55,6 +57,69 @@ pub struct SpectrumRequest {
     pub spectral_tolerance: f64,
     /// At most this many wavelength samples.
     pub max_wavelengths: usize,
+}
+
+/// The lens from the `glare image` options: a half-aperture angle, an aperture diameter with
+/// the drop–lens distance, or a focal length and f-number with the distance (default 3.6°).
+pub fn lens_from_options(
+    half_aperture_deg: Option<f64>,
+    aperture_mm: Option<f64>,
+    focal_length_mm: Option<f64>,
+    f_number: Option<f64>,
+    distance_mm: Option<f64>,
+) -> Result<Lens> {
+    // a missing distance/f-number is NaN, which Lens refuses naming the field
+    let distance_mm = distance_mm.unwrap_or(f64::NAN);
+    match (half_aperture_deg, aperture_mm, focal_length_mm) {
+        (Some(h), None, None) => Ok(Lens::HalfAngleDeg(h)),
+        (None, Some(diameter_mm), None) => Ok(Lens::Aperture {
+            diameter_mm,
+            distance_mm,
+        }),
+        (None, None, Some(focal_length_mm)) => Ok(Lens::FocalRatio {
+            focal_length_mm,
+            f_number: f_number.unwrap_or(f64::NAN),
+            distance_mm,
+        }),
+        (None, None, None) => Ok(Lens::HalfAngleDeg(3.6)),
+        _ => Err(GlareError::invalid(
+            "lens",
+            "several lens options",
+            "one of --half-aperture-deg, --aperture-mm with --distance-mm, or --focal-length-mm \
+             with --f-number and --distance-mm",
+        )),
+    }
+}
+
+/// Debye orders from `0,2,3` or `all` (= [`DEFAULT_ORDERS`]); repeats are dropped.
+pub fn parse_orders(text: &str) -> Result<Vec<usize>> {
+    if text.trim() == "all" {
+        return Ok(DEFAULT_ORDERS.to_vec());
+    }
+    let mut orders = Vec::new();
+    for part in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let p: usize = part.parse().map_err(|_| {
+            GlareError::invalid("orders", text, "a list of orders p ≥ 0 like 0,2,3, or all")
+        })?;
+        if !orders.contains(&p) {
+            orders.push(p);
+        }
+    }
+    check_orders(&orders)?;
+    Ok(orders)
+}
+
+/// The w grid from `start:stop:step`.
+pub fn parse_w_range(text: &str) -> Result<Vec<f64>> {
+    let nums: Option<Vec<f64>> = text.split(':').map(|p| p.trim().parse().ok()).collect();
+    match nums.as_deref() {
+        Some([a, b, c]) => crate::glare::w_grid(*a, *b, *c),
+        _ => Err(GlareError::invalid(
+            "w-range",
+            text,
+            "start:stop:step, e.g. -1.2:1.2:0.0024",
+        )),
+    }
 }
 
 /// What to image.
@@ -133,6 +198,15 @@ impl ImageResult {
 
 /// Computes the image of `request`.
 pub fn compute_image(request: &ImageRequest) -> Result<ImageResult> {
+    compute_image_tracked(request, &Silent)
+}
+
+/// [`compute_image`] reporting its amplitude evaluations (every image, order and wavelength)
+/// to `progress`.
+pub fn compute_image_tracked(
+    request: &ImageRequest,
+    progress: &dyn Progress,
+) -> Result<ImageResult> {
     let half_deg = request.lens.half_angle_deg()?;
     let mut setup = ImageSetup::new(1.0, request.theta_deg, request.lens);
     setup.w = request.w.clone();
@@ -141,30 +215,17 @@ pub fn compute_image(request: &ImageRequest) -> Result<ImageResult> {
         check_orders(orders)?;
     }
     let mut result = match &request.spectrum {
-        None => monochromatic(request, setup)?,
-        Some(spectrum) => spectral(request, setup, spectrum)?,
+        None => monochromatic(request, setup, progress)?,
+        Some(spectrum) => spectral(request, setup, spectrum, progress)?,
     };
     result.half_aperture_deg = half_deg;
     result.peaks = peaks_of(&request.w, &result, &request.peaks)?;
     Ok(result)
 }
 
+/// The orders imaged one by one: the limits every study shares ([`limits::image_orders`]).
 fn check_orders(orders: &[usize]) -> Result<()> {
-    if orders.is_empty() {
-        return Err(GlareError::invalid(
-            "orders",
-            "[]",
-            "at least one order, e.g. 0,2,3, or all",
-        ));
-    }
-    if let Some(p) = orders.iter().find(|&&p| p > crate::debye::MAX_ORDER) {
-        return Err(GlareError::invalid(
-            "orders",
-            p,
-            format!("0 ≤ p ≤ {}", crate::debye::MAX_ORDER),
-        ));
-    }
-    Ok(())
+    limits::image_orders("orders", orders, false)
 }
 
 /// Peaks of the total image; with per-order images, each with the order largest there.
@@ -222,11 +283,15 @@ fn resolve_sphere(sphere: &ImageSphere) -> Result<(f64, Complex64, String)> {
     }
 }
 
-fn monochromatic(request: &ImageRequest, mut setup: ImageSetup) -> Result<ImageResult> {
+fn monochromatic(
+    request: &ImageRequest,
+    mut setup: ImageSetup,
+    progress: &dyn Progress,
+) -> Result<ImageResult> {
     let (x, m, sphere_model) = resolve_sphere(&request.sphere)?;
     let source = MieAmplitudes::new(x, m, TermRule::default())?;
     setup.x = x;
-    let img = glare_image(&setup, &source)?;
+    let img = glare_image_tracked(&setup, &source, progress)?;
     let c = source.coefficients();
     let mut orders = Vec::new();
     if let Some(list) = &request.orders {
@@ -240,7 +305,7 @@ fn monochromatic(request: &ImageRequest, mut setup: ImageSetup) -> Result<ImageR
                 .fold(f64::MIN_POSITIVE, |m, v| m.max(*v)),
         );
         for (k, &p) in list.iter().enumerate() {
-            let order_image = glare_image(&order_setup, &debye.view(k)?)?;
+            let order_image = glare_image_tracked(&order_setup, &debye.view(k)?, progress)?;
             orders.push(OrderImage {
                 p,
                 intensity: order_image.intensity().to_vec(),
@@ -275,6 +340,7 @@ fn spectral(
     request: &ImageRequest,
     setup: ImageSetup,
     spectrum: &SpectrumRequest,
+    progress: &dyn Progress,
 ) -> Result<ImageResult> {
     let ImageSphere::Drop {
         diameter_mm,
@@ -304,19 +370,7 @@ fn spectral(
     };
     let (lo, hi) = weight.range_nm();
     let (_, _, index_model) = index_at(0.5 * (lo + hi))?;
-    let (peak_nm, fwhm_nm) = spectrum.spd.peak_and_fwhm();
-    let coherence_length_m = (peak_nm * 1e-9).powi(2) / (fwhm_nm.max(1e-3) * 1e-9);
-    let large_drop = diameter_mm * 1e-3 > 10.0 * coherence_length_m;
-    let order_list: Option<Vec<usize>> = match (&request.orders, spectrum.coherent) {
-        (Some(_), true) => return Err(GlareError::invalid(
-            "coherent-spectrum",
-            "with --orders",
-            "either --orders (incoherent sum of orders) or --coherent-spectrum (full Mie per λ)",
-        )),
-        (Some(list), false) => Some(list.clone()),
-        (None, false) if large_drop => Some(DEFAULT_ORDERS.to_vec()),
-        (None, _) => None,
-    };
+    let (order_list, coherence_length_m) = spectral_orders(request, spectrum, diameter_mm)?;
     let parts: Vec<Option<Component>> = match &order_list {
         None => vec![None],
         Some(list) => {
@@ -332,7 +386,8 @@ fn spectral(
         let (x, m, _) = index_at(0.5 * (lo + hi))?;
         let mut s = setup.clone();
         s.x = x;
-        let total = glare_image(&s, &MieAmplitudes::new(x, m, TermRule::default())?)?;
+        let mie = MieAmplitudes::new(x, m, TermRule::default())?;
+        let total = glare_image_tracked(&s, &mie, progress)?;
         part_setup.reference_intensity = Some(
             total
                 .intensity()
@@ -349,7 +404,7 @@ fn spectral(
     let mut orders = Vec::new();
     let mut last = None;
     for part in &parts {
-        let image = spectral_image(
+        let image = spectral_image_tracked(
             &part_setup,
             &weight,
             spectrum.spectral_tolerance,
@@ -365,6 +420,7 @@ fn spectral(
                 };
                 Ok((x, source))
             },
+            progress,
         )?;
         for k in 0..n {
             intensity[k] += image.intensity[k];
@@ -457,6 +513,154 @@ fn spectral(
     })
 }
 
+/// The orders summed separately over a spectrum (None: the full Mie image per λ) and the LED's
+/// coherence length λ²/Δλ in metres that decides the default.
+fn spectral_orders(
+    request: &ImageRequest,
+    spectrum: &SpectrumRequest,
+    diameter_mm: f64,
+) -> Result<(Option<Vec<usize>>, f64)> {
+    let (peak_nm, fwhm_nm) = spectrum.spd.peak_and_fwhm();
+    let coherence_length_m = (peak_nm * 1e-9).powi(2) / (fwhm_nm.max(1e-3) * 1e-9);
+    let large_drop = diameter_mm * 1e-3 > 10.0 * coherence_length_m;
+    let list = match (&request.orders, spectrum.coherent) {
+        (Some(_), true) => return Err(GlareError::invalid(
+            "coherent-spectrum",
+            "with --orders",
+            "either --orders (incoherent sum of orders) or --coherent-spectrum (full Mie per λ)",
+        )),
+        (Some(list), false) => Some(list.clone()),
+        (None, false) if large_drop => Some(DEFAULT_ORDERS.to_vec()),
+        (None, _) => None,
+    };
+    Ok((list, coherence_length_m))
+}
+
+/// Wavelengths per spectral part the estimate assumes for an incoherent sum of orders (what a
+/// 1e-2 spectral tolerance takes, see [`crate::glare::spectral_image`]).
+pub const ESTIMATE_WAVELENGTHS_PER_PART: usize = 9;
+
+/// What [`compute_image`] is expected to cost (the plan's cost model,
+/// [`super::plan::image_seconds`], on the amplitude kernel's threads).
+#[derive(Debug, Clone, Serialize)]
+pub struct ImageEstimate {
+    /// x of the (nominal) sphere.
+    pub x: f64,
+    pub terms: usize,
+    /// Angles of the adaptive quadrature's first rule, per image.
+    pub quadrature_points: usize,
+    /// Images computed: 1 + orders, or parts × wavelengths (+ 1 reference) over a spectrum.
+    pub images: usize,
+    pub estimated_s: f64,
+    /// What the number assumes.
+    pub basis: String,
+}
+
+impl ImageEstimate {
+    /// Refuses an estimate above `max_seconds`, naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
+        crate::error::require_positive("max-seconds", max_seconds)?;
+        if self.estimated_s <= max_seconds {
+            return Ok(());
+        }
+        Err(GlareError::invalid(
+            "max-seconds",
+            max_seconds,
+            format!(
+                "a budget ≥ the estimate {:.1} s ({} images of {} angles × {} terms); cheaper: \
+                 a smaller aperture (cost ∝ half-aperture × x), fewer --orders, a looser \
+                 --tolerance, fewer --max-wavelengths, or GO (glare orders --model go)",
+                self.estimated_s, self.images, self.quadrature_points, self.terms
+            ),
+        ))
+    }
+}
+
+/// The cost of `request` before computing it (for the estimate a long run prints first).
+pub fn estimate(request: &ImageRequest) -> Result<ImageEstimate> {
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let x = match (&request.sphere, &request.spectrum) {
+        (
+            ImageSphere::Drop {
+                diameter_mm,
+                wavelength_nm,
+                medium,
+                surrounding,
+                temperature_c,
+            },
+            Some(spectrum),
+        ) => {
+            let lambda = wavelength_nm.unwrap_or(spectrum.spd.peak_and_fwhm().0);
+            let rel = Media::resolve(medium, surrounding, &[*temperature_c])?
+                .relative_index(*temperature_c, lambda)?;
+            crate::units::size_parameter(*diameter_mm, lambda, rel.n_surrounding.re)?
+        }
+        (sphere, _) => resolve_sphere(sphere)?.0,
+    };
+    let mut setup = ImageSetup::new(x, request.theta_deg, request.lens);
+    setup.w = request.w.clone();
+    setup.tolerance = request.tolerance;
+    let (_, points, _) = crate::glare::initial_quadrature(&setup)?;
+    let coefficients = |debye: bool| {
+        COSTS.seconds(Model::Mie, x, 0)
+            + if debye {
+                COSTS.seconds(Model::DebyeOrder, x, 0)
+            } else {
+                0.0
+            }
+    };
+    let (images, seconds, basis) = match &request.spectrum {
+        None => {
+            let orders = request.orders.as_ref().map_or(0, Vec::len);
+            let (mie_s, debye_s) = super::plan::image_seconds(x, points, orders);
+            (
+                1 + orders,
+                coefficients(orders > 0) + (mie_s + debye_s) / threads,
+                "one Mie image and one per Debye order at the first quadrature rule".to_string(),
+            )
+        }
+        Some(spectrum) => {
+            let diameter_mm = match &request.sphere {
+                ImageSphere::Drop { diameter_mm, .. } => *diameter_mm,
+                ImageSphere::Given { .. } => 0.0,
+            };
+            match spectral_orders(request, spectrum, diameter_mm)?.0 {
+                Some(list) => {
+                    let parts = list.len() + 1;
+                    let n = parts * ESTIMATE_WAVELENGTHS_PER_PART;
+                    let (mie_s, _) = super::plan::image_seconds(x, points, 0);
+                    let (_, part_s) = super::plan::image_seconds(x, points, 1);
+                    (
+                        n + 1,
+                        coefficients(false) + mie_s / threads
+                            + n as f64 * (coefficients(true) + part_s / threads),
+                        format!(
+                            "{parts} parts × {ESTIMATE_WAVELENGTHS_PER_PART} wavelengths + one                              reference Mie image"
+                        ),
+                    )
+                }
+                None => {
+                    let n = spectrum.max_wavelengths;
+                    let (mie_s, _) = super::plan::image_seconds(x, points, 0);
+                    (
+                        n,
+                        n as f64 * (coefficients(false) + mie_s / threads),
+                        format!("at most {n} wavelengths (--max-wavelengths) of the Mie image"),
+                    )
+                }
+            }
+        }
+    };
+    Ok(ImageEstimate {
+        x,
+        terms: crate::mie::wiscombe_terms(x),
+        quadrature_points: points,
+        images,
+        estimated_s: seconds,
+        basis: format!("{basis}; hierarchy::COSTS on {threads} threads"),
+    })
+}
+
 /// `0,2,3`, or `all` for the default orders 0…7.
 fn orders_text(list: &[usize]) -> String {
     if list == DEFAULT_ORDERS {
@@ -493,13 +697,22 @@ pub fn compute_light_image(
     light: &crate::geometry::LightPosition,
     request: &ImageRequest,
 ) -> Result<(ImageResult, LightImagePlacement)> {
+    compute_light_image_tracked(light, request, &Silent)
+}
+
+/// [`compute_light_image`] reporting its work to `progress` (see [`compute_image_tracked`]).
+pub fn compute_light_image_tracked(
+    light: &crate::geometry::LightPosition,
+    request: &ImageRequest,
+    progress: &dyn Progress,
+) -> Result<(ImageResult, LightImagePlacement)> {
     let plane = crate::rig::scattering_plane(light)?;
     let scattering_angle_deg = light.scattering_angle_deg();
     let request = ImageRequest {
         theta_deg: scattering_angle_deg,
         ..request.clone()
     };
-    let result = compute_image(&request)?;
+    let result = compute_image_tracked(&request, progress)?;
     let placement = LightImagePlacement {
         theta_deg: light.azimuth_deg,
         elevation_deg: light.elevation_deg,

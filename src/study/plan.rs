@@ -172,12 +172,12 @@ pub fn plan_scene(scene: &Scene) -> Result<Plan> {
     let mut skipped = Vec::new();
     let mut models = Vec::new();
     let [start, stop, step] = scene.study.map_theta_deg;
-    let map = limits::grid(
+    let map = limits::angle_grid(
         "study.map_theta_deg",
         start,
         stop,
         step,
-        limits::MAX_GRID_POINTS,
+        limits::MAX_MAP_POINTS,
     )?;
     for light in &scene.lights {
         let rel = media.relative_index(scene.temperature_c, light.peak_nm)?;

@@ -259,12 +259,12 @@ fn compute_light(
     let glare_points_at_azimuth = go::glare_points(m, scattering_angle_deg, options)?;
     let sweep = points_at(m, &scene.study.theta_sweep_deg, options)?;
     let [start, stop, step] = scene.study.map_theta_deg;
-    let map_thetas = limits::grid(
+    let map_thetas = limits::angle_grid(
         "study.map_theta_deg",
         start,
         stop,
         step,
-        limits::MAX_GRID_POINTS,
+        limits::MAX_MAP_POINTS,
     )?;
     let map = points_at(m, &map_thetas, options)?;
     let band = led_band_dispersion(

@@ -265,27 +265,9 @@ impl StudyFile {
             ));
         }
         self.w.grid()?;
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 1.0) {
-            return Err(GlareError::invalid(
-                "tolerance",
-                self.tolerance,
-                "a number in (0, 1)",
-            ));
-        }
-        if !(self.peak_floor.is_finite() && (0.0..1.0).contains(&self.peak_floor)) {
-            return Err(GlareError::invalid(
-                "peak_floor",
-                self.peak_floor,
-                "a number in [0, 1)",
-            ));
-        }
-        if !(self.peak_separation.is_finite() && self.peak_separation >= 0.0) {
-            return Err(GlareError::invalid(
-                "peak_separation",
-                self.peak_separation,
-                "a distance in w ≥ 0",
-            ));
-        }
+        limits::relative_tolerance("tolerance", self.tolerance)?;
+        limits::peak_floor("peak_floor", self.peak_floor)?;
+        limits::peak_separation("peak_separation", self.peak_separation)?;
         limits::visibility_threshold("visibility_threshold", self.visibility_threshold)?;
         if !(1..=8).contains(&self.columns) {
             return Err(GlareError::invalid(

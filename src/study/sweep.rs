@@ -12,7 +12,7 @@
 use super::scene::{go_options, wave_study};
 use super::{run_study_cached, CoefficientCache, PanelPeak};
 use crate::error::{GlareError, Result};
-use crate::geometry::{LightPosition, Side};
+use crate::geometry::Side;
 use crate::go::{self, GoOptions};
 use crate::rig::{self, DropStatus};
 use crate::scene::{limits, Media, Scene};
@@ -259,12 +259,7 @@ impl Sweep {
             limits::azimuth_deg(&format!("sweep.azimuth_deg[{i}]"), *v)?;
         }
         for (i, v) in el.iter().enumerate() {
-            LightPosition {
-                azimuth_deg: az[0],
-                elevation_deg: *v,
-                side: Side::Right,
-            }
-            .validate(&format!("sweep[{i}]"))?;
+            limits::elevation_deg(&format!("sweep.elevation_deg[{i}]"), *v)?;
         }
         for (i, v) in wl.iter().enumerate() {
             limits::wavelength_nm(&format!("sweep.wavelength_nm[{i}]"), *v)?;
@@ -277,13 +272,7 @@ impl Sweep {
         }
         for (i, g) in gamma.iter().enumerate() {
             if let Some(g) = g {
-                if !(g.is_finite() && *g > 0.0 && *g < 180.0) {
-                    return Err(GlareError::invalid(
-                        format!("sweep.contact_angle_deg[{i}]"),
-                        g,
-                        "an angle in (0, 180) degrees",
-                    ));
-                }
+                limits::contact_angle_deg(&format!("sweep.contact_angle_deg[{i}]"), *g)?;
             }
         }
         let total = [

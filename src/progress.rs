@@ -1,0 +1,105 @@
+//! Progress of long computations. The numerics only count work ([`Progress`]); what is shown
+//! (a terminal bar, a log line, nothing) is the caller's, so no terminal code lives here.
+//!
+//! Units are the caller-visible work items of one computation: for glare images, amplitude
+//! evaluations (one angle of one image). Adaptive work announces each pass as it starts, so the
+//! total can grow (a refined quadrature, another level of wavelengths) but `done` never passes
+//! it, and a successful computation ends with `done == total`.
+
+use std::sync::Mutex;
+
+/// Receives the work a computation expects and finishes.
+pub trait Progress: Sync {
+    /// `units` more work is expected (one pass of an adaptive rule, one more image …).
+    fn add_work(&self, units: u64);
+    /// `units` of the expected work are finished.
+    fn work_done(&self, units: u64);
+}
+
+/// Reports nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Silent;
+
+impl Progress for Silent {
+    fn add_work(&self, _units: u64) {}
+    fn work_done(&self, _units: u64) {}
+}
+
+/// Adds up the work and calls `report(done, total)` after every change, in order: `done` is
+/// non-decreasing, never above `total`, and `total` is non-decreasing.
+pub struct Tracker<F: Fn(u64, u64) + Sync> {
+    /// (done, total); the report runs under the lock so calls from threads stay ordered.
+    state: Mutex<(u64, u64)>,
+    report: F,
+}
+
+impl<F: Fn(u64, u64) + Sync> Tracker<F> {
+    pub fn new(report: F) -> Self {
+        Tracker {
+            state: Mutex::new((0, 0)),
+            report,
+        }
+    }
+
+    /// (done, total) so far.
+    pub fn counts(&self) -> (u64, u64) {
+        *self.state.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn update(&self, change: impl FnOnce(&mut (u64, u64))) {
+        // a poisoned lock only means a reporter panicked: the counts are still whole numbers
+        let mut state = self.state.lock().unwrap_or_else(|p| p.into_inner());
+        change(&mut state);
+        (self.report)(state.0, state.1);
+    }
+}
+
+impl<F: Fn(u64, u64) + Sync> Progress for Tracker<F> {
+    fn add_work(&self, units: u64) {
+        self.update(|s| s.1 = s.1.saturating_add(units));
+    }
+    fn work_done(&self, units: u64) {
+        self.update(|s| s.0 = s.0.saturating_add(units).min(s.1));
+    }
+}
+
+/// Splits `len` items into consecutive chunks for progress reports: one chunk below
+/// `min_chunk` items, else about `parts` chunks of at least `min_chunk` (a multiple of 64, so
+/// SIMD batches stay full). Returns the chunk length.
+pub fn chunk_len(len: usize, parts: usize, min_chunk: usize) -> usize {
+    if len <= min_chunk {
+        return len.max(1);
+    }
+    len.div_ceil(parts.max(1))
+        .max(min_chunk)
+        .next_multiple_of(64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tracker_orders_and_clamps() {
+        let calls = Mutex::new(Vec::new());
+        let t = Tracker::new(|d, n| calls.lock().unwrap().push((d, n)));
+        t.add_work(10);
+        t.work_done(4);
+        t.add_work(5);
+        t.work_done(20); // more than expected: clamped to the total
+        assert_eq!(
+            *calls.lock().unwrap(),
+            vec![(0, 10), (4, 10), (4, 15), (15, 15)]
+        );
+        assert_eq!(t.counts(), (15, 15));
+    }
+
+    #[test]
+    fn chunks() {
+        assert_eq!(chunk_len(100, 64, 4096), 100);
+        assert_eq!(chunk_len(0, 64, 4096), 1);
+        // 97 440 angles (x = 1e6 at 3.6°) in ~24 chunks of 4096
+        assert_eq!(chunk_len(97_440, 64, 4096), 4096);
+        assert_eq!(chunk_len(1_000_000, 64, 4096), 15_680);
+    }
+}
