@@ -3,6 +3,9 @@
 //! - Q's for 1,000 sizes x ∈ [1, 1000], m = 1.3317 (no angles).
 //!
 //! - the amplitude kernel alone on the 20,000 angles (coefficients computed once).
+//! - the coefficients a_n, b_n alone (Riccati–Bessel sweep + BH algebra) at x = 9942 and 1e5,
+//!   real m = 1.3317 (blocked real loop) and complex m = 1.33+1e-8i, and the complex ratio
+//!   sweep `psi_ratio_difference` alone at x = 1e4, 1e5.
 //!
 //! Peer times are not kept here: `references/bench_peers.py` measures them beside
 //! `glare bench mie` in one run. `GLARE_SIMD=avx2` benches the AVX2 kernel on an AVX-512 CPU.
@@ -51,5 +54,26 @@ fn bench_angles(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_angles);
+fn bench_coefficients(c: &mut Criterion) {
+    let mut group = c.benchmark_group("mie_coefficients");
+    group.sample_size(20);
+    let real = Complex64::new(1.3317, 0.0);
+    let complex = Complex64::new(1.33, 1e-8);
+    for (x, xs) in [(9942.0, "x9942"), (1e5, "x1e5")] {
+        for (m, ms) in [(real, "real_m"), (complex, "complex_m")] {
+            group.bench_function(format!("coefficients_{xs}_{ms}"), |b| {
+                b.iter(|| {
+                    mie::coefficients(black_box(x), black_box(m), TermRule::default()).unwrap()
+                })
+            });
+        }
+        let n_max = mie::wiscombe_terms(x) + 200;
+        group.bench_function(format!("sweep_complex_{xs}"), |b| {
+            b.iter(|| mie::psi_ratio_difference(black_box(x), black_box(complex), n_max))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_angles, bench_coefficients);
 criterion_main!(benches);

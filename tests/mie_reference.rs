@@ -48,11 +48,12 @@ fn compare(case: &RefCase) -> Errors {
     }
 }
 
-/// Bounds at x = 1e5 (beyond the 1e-11 / 1e-10 target range), from the measured errors over
-/// the seven x = 1e5 cases: S 3.7e-13, Q 5.1e-13, Q_back 8.7e-11 (12.4, 12.3 and 10 digits).
-const X_1E5_S_TOL: f64 = 1e-12;
-const X_1E5_Q_TOL: f64 = 2e-12;
-const X_1E5_QBACK_TOL: f64 = 3e-10;
+/// Bounds at x = 1e5, from the measured errors over the eleven x = 1e5 cases: S 2.2e-14, Q 2.6e-14,
+/// Q_back 4.6e-12 (before ψ_0 came from the Wronskian, `riccati::psi0_consistent`: 6.2e-13,
+/// 1.2e-12, 8.7e-11, a systematic η cot x with sin(1e5) = 0.036).
+const X_1E5_S_TOL: f64 = 5e-14;
+const X_1E5_Q_TOL: f64 = 1e-13;
+const X_1E5_QBACK_TOL: f64 = 2e-11;
 
 #[test]
 fn matches_mpmath_reference() {
@@ -104,7 +105,10 @@ fn matches_mpmath_reference() {
             q_max = q_max.max(err.q);
             qb_max = qb_max.max(err.qback);
             if err.qback > q_tol {
-                println!("  {}: Q_back err {:.2e} (above 1e-10)", case.id, err.qback);
+                println!(
+                    "  {}: Q_back err {:.2e} (above {q_tol:.0e})",
+                    case.id, err.qback
+                );
             }
         }
         println!(

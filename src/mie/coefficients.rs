@@ -1,7 +1,9 @@
 //! The external-field coefficients a_n, b_n (Bohren & Huffman (4.88)) and the number of terms.
 
 use super::efficiencies::{finish, Efficiencies};
-use super::riccati::{has_fma, sweep, sweep_real, RecipComplex, RecipReal, CHI_LIMIT};
+use super::riccati::{
+    has_fma, psi0_consistent, sweep, sweep_real, RecipComplex, RecipReal, CHI_LIMIT,
+};
 use crate::error::{GlareError, Result};
 use num_complex::Complex64;
 
@@ -534,9 +536,9 @@ fn complex_loop_body<S: TermSink>(
     let neg_sq = negligible * negligible;
     // ψ_n by the ratios (see `riccati::psi_chi`), χ_n upward.
     let (sin_x, cos_x) = x.sin_cos();
-    let mut psi = sin_x;
     let mut chi_prev = cos_x; // χ_0
     let mut chi = cos_x / x + sin_x; // χ_1
+    let mut psi = psi0_consistent(rho_x[0], chi_prev, chi);
     for n in 1..=n_max {
         if chi.is_nan() || chi.abs() >= CHI_LIMIT {
             end.converged = true;
@@ -716,15 +718,15 @@ fn real_loop_body<S: TermSink>(
     // χ_n ≥ CHI_LIMIT.
     let (psi, chi) = (&mut bufs.psi[..=n_max], &mut bufs.chi[..=n_max + 1]);
     let (sin_x, cos_x) = x.sin_cos();
-    psi[0] = sin_x;
     chi[0] = cos_x;
     chi[1] = cos_x / x + sin_x;
+    psi[0] = psi0_consistent(rho_x[0], cos_x, chi[1]);
     let neg_sq = negligible * negligible;
     let mut out = [[0.0; 8]; BLOCK];
     let mut first = 1;
     // The recurrences carried in registers (a reload of the stored value would put a
     // store-to-load forwarding on the chain).
-    let (mut psi_n, mut chi_n, mut chi_prev) = (sin_x, chi[1], cos_x);
+    let (mut psi_n, mut chi_n, mut chi_prev) = (psi[0], chi[1], cos_x);
     while first <= n_max {
         let mut len = BLOCK.min(n_max + 1 - first);
         for n in first..first + len {

@@ -30,7 +30,8 @@
 //!   and nothing stored, bit for bit `efficiencies(&coefficients(..))` (for many sizes).
 //! - Accuracy against the 40-digit mpmath reference (tests/mie_reference.rs): max over angles
 //!   |S − S_ref|/max|S_ref| ≤ 2e-13 and every Q ≤ 1e-13 relative (Q_back 7.1e-12) for x ≤ 2e4;
-//!   at x = 1e5, 6.2e-13 and 1.2e-12 (Q_back 8.7e-11).
+//!   at x = 1e5, 2.2e-14 and 2.6e-14 (Q_back 4.6e-12), ψ_0 being taken from the Wronskian
+//!   ([`psi_chi`]; sin x itself gave 6.2e-13 there, where sin x = 0.036).
 //! - Building blocks for the Debye series: [`psi_ratios`] (ψ_{n+1}/ψ_n), [`log_derivative`],
 //!   [`psi_chi`], [`psi_ratio_difference`], [`angular_functions`], [`amplitude_sums`] (any
 //!   coefficient arrays at any cosines).

@@ -399,8 +399,8 @@ fn sweep_real_body(
 
 /// ψ_n(x) and χ_n(x) for real x > 0, n = 0 … n_max (index n).
 ///
-/// ψ_n is chained upward from ψ_0 = sin x with the ratios of the stable downward recurrence
-/// ([`psi_ratios_real`]): no cancellation for tiny x (the upward ψ_1 = sin x/x − cos x loses all
+/// ψ_n is chained upward from ψ_0 (sin x to rounding, see `psi0_consistent`) with the ratios of
+/// the stable downward recurrence ([`psi_ratios_real`]): no cancellation for tiny x (the upward ψ_1 = sin x/x − cos x loses all
 /// digits at x = 1e-6) and no instability for n > x, where ψ is the minimal solution; values
 /// underflow gracefully to 0. χ_n (dominant for n > x) by the upward recurrence
 /// χ_{n+1} = (2n+1)/x χ_n − χ_{n−1} (Bohren & Huffman (4.11)); once |χ_n| ≥ 1e150 (`CHI_LIMIT`) the
@@ -411,13 +411,14 @@ pub fn psi_chi(x: f64, n_max: usize) -> (Vec<f64>, Vec<f64>) {
     let mut psi = vec![0.0; n_max + 1];
     let mut chi = vec![0.0; n_max + 1];
     let (s, c) = x.sin_cos();
-    psi[0] = s;
+    let chi1 = c / x + s;
+    psi[0] = psi0_consistent(rho[0], c, chi1);
     chi[0] = c;
     for n in 1..=n_max {
         psi[n] = psi[n - 1] * rho[n - 1];
     }
     if n_max >= 1 {
-        chi[1] = c / x + s;
+        chi[1] = chi1;
     }
     for n in 1..n_max {
         chi[n + 1] = x_inv.times(2.0 * n as f64 + 1.0) * chi[n] - chi[n - 1];
@@ -429,6 +430,19 @@ pub fn psi_chi(x: f64, n_max: usize) -> (Vec<f64>, Vec<f64>) {
         }
     }
     (psi, chi)
+}
+
+/// ψ_0 for the upward chain ψ_n = ψ_0 ρ_0 ⋯ ρ_{n−1}, from the Wronskian ψ_0χ_1 − ψ_1χ_0 = 1
+/// (Bohren & Huffman (4.11) family) instead of sin x: ψ_0 = 1/(χ_1 − ρ_0χ_0).
+///
+/// Why: the computed ratios ρ_n are those of a solution ψ + ηχ with η ≈ √N ε from the N rounded
+/// steps of the downward sweep. Chained from the exact sin x, ψ_n comes out scaled by
+/// 1 − ηχ_0/ψ_0 = 1 + η cot x at every n, a systematic error of η cot x in every a_n, b_n: at
+/// x = 1e5 (sin x = 0.036) it was 3e-13 in Q_ext and S(0) for every m. From the Wronskian, ψ_0 is
+/// that of the solution the ratios belong to, and only the admixture η itself remains.
+#[inline]
+pub(crate) fn psi0_consistent(rho0: f64, chi0: f64, chi1: f64) -> f64 {
+    1.0 / (chi1 - rho0 * chi0)
 }
 
 /// |χ_n| above which the series is truncated: there |ψ_n/χ_n| < 1e-150·(2n+1)!!-scale factors,
