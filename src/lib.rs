@@ -15,6 +15,8 @@
 //! files, prints, or knows about the command line.
 
 pub mod error;
+#[doc(hidden)]
+pub mod fuzz_check;
 pub mod simd;
 pub mod units;
 

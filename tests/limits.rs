@@ -88,7 +88,8 @@ fn temperature_has_one_range_in_scenes_studies_sweeps_and_media() {
                     "sweep.temperature_c[0]",
                 ),
                 (
-                    glare::medium::model_by_name("vacuum", bad.parse().unwrap()).map(drop),
+                    glare::scene::Media::resolve("vacuum", "vacuum", &[bad.parse().unwrap()])
+                        .map(drop),
                     "temperature_c",
                 ),
             ],

@@ -190,8 +190,6 @@ fn parse_air_options(
 
 /// Builds a model from its CLI/scene name. `temperature_c` is used by temperature-dependent models.
 pub fn model_by_name(name: &str, temperature_c: f64) -> Result<Box<dyn RefractiveIndex>> {
-    // the quantity's own domain first (models then check their narrower ranges)
-    crate::scene::limits::temperature_c("temperature_c", temperature_c)?;
     let name = name.trim();
     let (head, options) = match name.split_once(':') {
         Some((h, o)) => (h, Some(o)),
