@@ -79,19 +79,13 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
             failures.push(format!("{} frame {name}: {e}", l.light));
         }
     }
-    let model = format!(
-        "ISC (paper section 2.3): per frame the {} of each channel over pixels with no channel ≥ saturation, \
-         minus dark, averaged over frames; columns normalised to a largest entry of 1",
-        statistic.describe()
-    );
-    let details = vec![("calibration", serde_json::to_value(&cal.lights)?)];
     report_matrix(
         &cal.matrix,
         args.out.as_deref(),
         args.json,
         &timer,
-        model,
-        details,
+        statistic.isc_model(),
+        Some(&cal.lights),
     )?;
     if !failures.is_empty() {
         for f in &failures {

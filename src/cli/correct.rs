@@ -5,12 +5,11 @@ use crate::cli::common::Timer;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
 use glare::imaging::{
-    self, CorrectionOptions, Corrector, FrameStatus, OutputFormat, Recording, SequenceOptions,
+    self, CorrectReport, CorrectionOptions, Corrector, FrameStatus, OutputFormat, Recording,
+    SequenceOptions,
 };
-use glare::spectrum::TransferMatrix;
 use glare::GlareError;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -53,14 +52,11 @@ pub struct CorrectArgs {
 
 pub fn run(args: CorrectArgs) -> Result<()> {
     let timer = Timer::start();
-    let matrix = TransferMatrix::from_json_file(&args.matrix)?;
-    let corrector = Corrector::new(
-        &matrix,
-        &CorrectionOptions {
-            dark: args.dark.clone(),
-            saturation: args.saturation,
-        },
-    )?;
+    let options = CorrectionOptions {
+        dark: args.dark.clone(),
+        saturation: args.saturation,
+    };
+    let corrector = Corrector::from_matrix_file(&args.matrix, &options)?;
     let recording = Recording::open(&args.input)?;
     let format = match (args.float, args.format) {
         (true, _) => OutputFormat::TiffF32,
@@ -79,49 +75,29 @@ pub fn run(args: CorrectArgs) -> Result<()> {
         }
         bar.inc(1);
     };
-    let report = imaging::correct_recording(
-        &recording,
-        &corrector,
-        &matrix.to_json(),
-        &options,
-        &progress,
-    )?;
+    let matrix_json = corrector.matrix().to_json();
+    let report =
+        imaging::correct_recording(&recording, &corrector, &matrix_json, &options, &progress)?;
     bar.finish_and_clear();
-    let model = format!(
-        "l = C·(I − dark) per pixel (paper Eq. 13), C from {} ({:?}, condition number {:.3}); f32 arithmetic",
-        args.matrix.display(),
-        matrix.method(),
-        matrix.condition_number()
-    );
-    let value = json!({
-        "matrix": args.matrix.display().to_string(),
-        "lights": matrix.lights(),
-        "output": args.output.display().to_string(),
-        "output_format": format,
-        "dark": corrector.dark(),
-        "saturation": args.saturation,
-        "report": report,
-        "ignored_files": recording.ignored,
-        "model": model,
-        "elapsed_s": timer.elapsed_s(),
-    });
-    imaging::write_atomic(
-        &args.output.join("glare-correct-report.json"),
-        serde_json::to_string_pretty(&value)?.as_bytes(),
-    )?;
+    let report = CorrectReport::new(&corrector, &recording, &options, report, timer.elapsed_s());
+    report.write()?;
     if args.json {
-        crate::cli::common::print_json(&value)?;
+        crate::cli::common::print_json(&report)?;
     } else {
-        print_summary(&report, &matrix, timer.elapsed_s());
+        print_summary(&report);
     }
-    let failures = report.failures();
+    let failures = report.report.failures();
     if !failures.is_empty() {
         for (name, e) in &failures {
             eprintln!("failed: {name}: {e}");
         }
         bail!(GlareError::invalid(
             "frames",
-            format!("{} of {} failed", failures.len(), report.frames.len()),
+            format!(
+                "{} of {} failed",
+                failures.len(),
+                report.report.frames.len()
+            ),
             "readable 8/16-bit RGB frames of the sequence's size (the others were corrected)",
         ));
     }
@@ -141,13 +117,14 @@ pub fn frame_bar(frames: usize) -> ProgressBar {
     bar
 }
 
-fn print_summary(report: &imaging::SequenceReport, matrix: &TransferMatrix, elapsed: f64) {
+fn print_summary(r: &CorrectReport) {
+    let report = &r.report;
     println!(
         "{} frames corrected, {} skipped (already done), {} failed, in {:.2} s ({:.1} frames/s, {:.1} Mpixel/s)",
         report.corrected,
         report.skipped,
         report.failed,
-        elapsed,
+        r.elapsed_s,
         report.frames_per_s,
         report.megapixels_per_s
     );
@@ -158,7 +135,7 @@ fn print_summary(report: &imaging::SequenceReport, matrix: &TransferMatrix, elap
         );
     }
     println!("clipped (masked) input pixels: {}", report.saturated_pixels);
-    for (i, l) in matrix.lights().iter().enumerate() {
+    for (i, l) in r.lights.iter().enumerate() {
         println!(
             "  {l}: {} pixels below 0, {} above 65535 (clamped in 16-bit output)",
             report.below_zero[i], report.above_max[i]

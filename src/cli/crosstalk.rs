@@ -4,9 +4,8 @@
 use crate::cli::common::{self, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
-use glare::spectrum::{self, CameraResponse, SpectralCurve, TransferMatrix};
+use glare::spectrum::{MatrixReport, TransferMatrix};
 use glare::GlareError;
-use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -54,60 +53,20 @@ pub fn named_path(field: &str, text: &str) -> Result<(String, PathBuf)> {
 
 pub fn run(args: CrosstalkArgs) -> Result<()> {
     let timer = Timer::start();
-    let mut lights = Vec::new();
-    let mut files = Vec::new();
-    for text in &args.lights {
-        let (name, path) = named_path("--lights", text)?;
-        lights.push((name, SpectralCurve::from_csv_file(&path)?));
-        files.push(path.display().to_string());
-    }
-    let camera = CameraResponse::from_csv_file(&args.camera)?;
-    let lens = args
-        .lens
-        .as_deref()
-        .map(spectrum::transmittance_from_csv_file)
-        .transpose()?;
-    let source = json!({
-        "method": "ASC",
-        "light_files": files,
-        "camera": args.camera.display().to_string(),
-        "lens": args.lens.as_ref().map(|p| p.display().to_string()),
-    });
-    let matrix = TransferMatrix::from_spectra(&lights, &camera, lens.as_ref(), source)?;
+    let lights = args
+        .lights
+        .iter()
+        .map(|t| named_path("--lights", t))
+        .collect::<Result<Vec<_>>>()?;
+    let matrix = TransferMatrix::from_spectrum_files(&lights, &args.camera, args.lens.as_deref())?;
     check_condition(&matrix, args.max_condition)?;
-    report_matrix(
-        &matrix,
-        args.out.as_deref(),
-        args.json,
-        &timer,
-        asc_model(&args),
-        Vec::new(),
-    )
-}
-
-fn asc_model(args: &CrosstalkArgs) -> String {
-    format!(
-        "ASC (paper Eqs. 11–13): t_ki = ∫ L_i S_k{} dλ, exact for piecewise-linear curves (zero outside each table)",
-        if args.lens.is_some() { " T_lens" } else { "" }
-    )
+    let model = TransferMatrix::asc_model(args.lens.is_some());
+    report_matrix::<()>(&matrix, args.out.as_deref(), args.json, &timer, model, None)
 }
 
 /// Errors when `max` is given and exceeded; prints the warnings on stderr.
 pub fn check_condition(matrix: &TransferMatrix, max: Option<f64>) -> Result<()> {
-    if let Some(max) = max {
-        glare::error::require_positive("--max-condition", max)?;
-        if matrix.condition_number() > max {
-            let o = matrix.overlap();
-            bail!(GlareError::invalid(
-                "transfer matrix",
-                format!("condition number {:.3e}", matrix.condition_number()),
-                format!(
-                    "at most --max-condition {max}: lights {} and {} overlap",
-                    o.lights[0], o.lights[1]
-                ),
-            ));
-        }
-    }
+    matrix.check_condition(max)?;
     for w in matrix.warnings() {
         eprintln!("warning: {w}");
     }
@@ -115,66 +74,52 @@ pub fn check_condition(matrix: &TransferMatrix, max: Option<f64>) -> Result<()> 
 }
 
 /// Writes the matrix file (if asked) and prints the matrix as JSON or tables.
-pub fn report_matrix(
+pub fn report_matrix<C: serde::Serialize>(
     matrix: &TransferMatrix,
     out: Option<&Path>,
     json: bool,
     timer: &Timer,
     model: String,
-    extra: Vec<(&str, Value)>,
+    calibration: Option<C>,
 ) -> Result<()> {
-    let file = matrix.to_json();
+    let record = matrix.record();
     if let Some(path) = out {
-        common::write_atomic(path, serde_json::to_string_pretty(&file)?.as_bytes())?;
+        common::write_atomic(path, serde_json::to_string_pretty(&record)?.as_bytes())?;
     }
     if json {
-        let mut v = file;
-        if let Value::Object(map) = &mut v {
-            map.insert(
-                "matrix_file".into(),
-                json!(out.map(|p| p.display().to_string())),
-            );
-            for (k, x) in extra {
-                map.insert(k.into(), x);
-            }
-            map.insert("model".into(), json!(model));
-            map.insert("elapsed_s".into(), json!(timer.elapsed_s()));
-        }
-        return common::print_json(&v);
+        return common::print_json(&MatrixReport {
+            matrix: record,
+            matrix_file: out.map(|p| p.display().to_string()),
+            calibration,
+            model,
+            elapsed_s: timer.elapsed_s(),
+        });
     }
     let lights = matrix.lights();
-    let header = |title: &str, cols: &[String]| {
-        println!("\n{title}");
-        print!("{:>10}", "");
+    let table = |title: &str, cols: &[String], names: &[String], m: &[Vec<f64>]| {
+        print!("\n{title}\n{:>10}", "");
         for c in cols {
-            print!(" {:>12}", c);
+            print!(" {c:>12}");
         }
         println!();
-    };
-    let rows = |names: &[String], m: &[Vec<f64>]| {
         for (n, row) in names.iter().zip(m) {
-            print!("{:>10}", n);
+            print!("{n:>10}");
             for v in row {
-                print!(" {:>12.5e}", v);
+                print!(" {v:>12.5e}");
             }
             println!();
         }
     };
-    header("transfer T (rows: channels, columns: lights), raw:", lights);
-    rows(matrix.channels(), matrix.raw());
-    header(
-        "transfer_normalized (each column's largest entry = 1):",
-        lights,
+    let channels = matrix.channels();
+    let t_title = "transfer T (rows: channels, columns: lights), raw:";
+    table(t_title, lights, channels, matrix.raw());
+    let n_title = "transfer_normalized (each column's largest entry = 1):";
+    table(n_title, lights, channels, matrix.normalized());
+    let c_title = format!(
+        "correction C ({:?}; rows: lights, columns: channels):",
+        matrix.method()
     );
-    rows(matrix.channels(), matrix.normalized());
-    header(
-        &format!(
-            "correction C ({:?}; rows: lights, columns: channels):",
-            matrix.method()
-        ),
-        matrix.channels(),
-    );
-    rows(lights, matrix.correction());
+    table(&c_title, channels, lights, matrix.correction());
     let o = matrix.overlap();
     println!(
         "\ncondition number {:.4} (raw T: {:.4e}); worst-separated lights: {} and {}",

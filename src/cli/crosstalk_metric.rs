@@ -4,12 +4,9 @@
 use crate::cli::common::{self, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
-use glare::imaging::{self, CorrectionOptions, Corrector, Recording};
+use glare::imaging::{self, CorrectionOptions, Corrector, MetricReport, Recording};
 use glare::plot;
-use glare::spectrum::TransferMatrix;
 use glare::GlareError;
-use serde_json::json;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -42,19 +39,16 @@ pub struct CrosstalkMetricArgs {
 
 pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
     let timer = Timer::start();
-    let matrix = TransferMatrix::from_json_file(&args.matrix)?;
-    let corrector = Corrector::new(
-        &matrix,
-        &CorrectionOptions {
-            dark: args.dark.clone(),
-            saturation: args.saturation,
-        },
-    )?;
+    let options = CorrectionOptions {
+        dark: args.dark.clone(),
+        saturation: args.saturation,
+    };
+    let corrector = Corrector::from_matrix_file(&args.matrix, &options)?;
     let recording = Recording::open(&args.input)?;
     let bar = crate::cli::correct::frame_bar(recording.frame_count());
     let metric = imaging::crosstalk_metric_with_progress(
         &recording,
-        &matrix,
+        corrector.matrix(),
         &corrector,
         &args.light,
         &|| bar.inc(1),
@@ -69,70 +63,40 @@ pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
         common::write_atomic(path, &plot::render_grid(&figures, 2, (2000, 650), format)?)?;
     }
     if let Some(path) = &args.csv {
-        common::write_atomic(path, csv_table(&metric).as_bytes())?;
+        common::write_atomic(path, metric.to_csv().as_bytes())?;
     }
-    let model = format!(
-        "means over each frame: raw channels minus dark; corrected lights = C·(means) (linear, not clamped), \
-         C from {}; residual = max |other light| / active light",
-        args.matrix.display()
-    );
+    let shown = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());
+    let (plot, csv) = (shown(&args.plot), shown(&args.csv));
+    let r = MetricReport::new(metric, &corrector, plot, csv, timer.elapsed_s());
+    let m = &r.metric;
     if args.json {
-        common::print_json(&json!({
-            "metric": metric,
-            "plot": args.plot.as_ref().map(|p| p.display().to_string()),
-            "csv": args.csv.as_ref().map(|p| p.display().to_string()),
-            "model": model,
-            "elapsed_s": timer.elapsed_s(),
-        }))?;
+        common::print_json(&r)?;
     } else {
-        print!("{}", csv_table(&metric).replace(',', "\t"));
+        print!("{}", m.to_csv().replace(',', "\t"));
         let pct = |v: Option<f64>| v.map_or("—".into(), |v| format!("{:.3}%", 100.0 * v));
         println!(
             "\nlight {} (brightest channel {}): {} frames, {} clipped; median crosstalk before {} → after {} \
              (max after {}; clipped frames: median after {})",
-            metric.light,
-            metric.brightest_channel,
-            metric.frames.len(),
-            metric.clipped_frames,
-            pct(metric.median_raw_crosstalk),
-            pct(metric.median_residual_crosstalk),
-            pct(metric.max_residual_crosstalk),
-            pct(metric.median_residual_crosstalk_clipped)
+            m.light,
+            m.brightest_channel,
+            m.frames.len(),
+            m.clipped_frames,
+            pct(m.median_raw_crosstalk),
+            pct(m.median_residual_crosstalk),
+            pct(m.max_residual_crosstalk),
+            pct(m.median_residual_crosstalk_clipped)
         );
-        println!("model: {model}");
+        println!("model: {}", r.model);
     }
-    if !metric.failed.is_empty() {
-        for (name, e) in &metric.failed {
+    if !m.failed.is_empty() {
+        for (name, e) in &m.failed {
             eprintln!("failed: {name}: {e}");
         }
         bail!(GlareError::invalid(
             "frames",
-            format!("{} failed", metric.failed.len()),
+            format!("{} failed", m.failed.len()),
             "readable 8/16-bit RGB frames (the metric covers the others)",
         ));
     }
     Ok(())
-}
-
-fn csv_table(m: &imaging::CrosstalkMetric) -> String {
-    let mut s = String::from("frame,name");
-    for c in &m.channels {
-        let _ = write!(s, ",raw_{c}");
-    }
-    for l in &m.lights {
-        let _ = write!(s, ",corrected_{l}");
-    }
-    s.push_str(",saturated_pixels,raw_crosstalk,residual_crosstalk\n");
-    for f in &m.frames {
-        let _ = write!(s, "{},{}", f.index, f.name);
-        for v in f.channel_means.iter().chain(&f.light_means) {
-            let _ = write!(s, ",{v:.4}");
-        }
-        let _ = writeln!(
-            s,
-            ",{},{:.6},{:.6}",
-            f.saturated_pixels, f.raw_crosstalk, f.residual_crosstalk
-        );
-    }
-    s
 }

@@ -44,6 +44,15 @@ impl Statistic {
         Ok(self)
     }
 
+    /// The model line of an ISC matrix made with this statistic.
+    pub fn isc_model(self) -> String {
+        format!(
+            "ISC (paper section 2.3): per frame the {} of each channel over pixels with no channel ≥ saturation, \
+             minus dark, averaged over frames; columns normalised to a largest entry of 1",
+            self.describe()
+        )
+    }
+
     /// A short description (`max`, `percentile 99.9`, `mean`).
     pub fn describe(self) -> String {
         match self {

@@ -70,9 +70,42 @@ pub struct Corrector {
     offset: Vec<f32>,
     dark: Vec<f64>,
     saturation: Option<u16>,
+    matrix: TransferMatrix,
+    matrix_file: Option<std::path::PathBuf>,
 }
 
 impl Corrector {
+    /// Reads the matrix file at `path` (written by `glare crosstalk --out` or `glare calibrate
+    /// --out`) and makes its correction with `options`; [`Corrector::matrix`] is the matrix.
+    pub fn from_matrix_file(path: &std::path::Path, options: &CorrectionOptions) -> Result<Self> {
+        let matrix = TransferMatrix::from_json_file(path)?;
+        let mut corrector = Self::new(&matrix, options)?;
+        corrector.matrix_file = Some(path.to_path_buf());
+        Ok(corrector)
+    }
+
+    /// The transfer matrix the correction comes from.
+    pub fn matrix(&self) -> &TransferMatrix {
+        &self.matrix
+    }
+
+    /// The matrix file, when made by [`Corrector::from_matrix_file`].
+    pub fn matrix_file(&self) -> Option<&std::path::Path> {
+        self.matrix_file.as_deref()
+    }
+
+    /// The model line of results made with this correction.
+    pub fn model(&self) -> String {
+        format!(
+            "l = C·(I − dark) per pixel (paper Eq. 13), C from {} ({:?}, condition number {:.3}); f32 arithmetic",
+            self.matrix_file
+                .as_ref()
+                .map_or("the given matrix".into(), |p| p.display().to_string()),
+            self.matrix.method(),
+            self.matrix.condition_number()
+        )
+    }
+
     /// The correction of `matrix` (its C, on the normalised scale) with `options`. The frames
     /// must have as many channels as the matrix (3: R, G, B in that order).
     pub fn new(matrix: &TransferMatrix, options: &CorrectionOptions) -> Result<Self> {
@@ -125,6 +158,8 @@ impl Corrector {
             offset,
             dark,
             saturation: options.saturation,
+            matrix: matrix.clone(),
+            matrix_file: None,
         })
     }
 

@@ -55,6 +55,72 @@ pub struct CrosstalkMetric {
     pub median_residual_crosstalk_clipped: Option<f64>,
 }
 
+impl CrosstalkMetric {
+    /// The per-frame table as CSV: frame, name, raw channel means, corrected light means,
+    /// saturated pixels, raw and residual crosstalk.
+    pub fn to_csv(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::from("frame,name");
+        for c in &self.channels {
+            let _ = write!(s, ",raw_{c}");
+        }
+        for l in &self.lights {
+            let _ = write!(s, ",corrected_{l}");
+        }
+        s.push_str(",saturated_pixels,raw_crosstalk,residual_crosstalk\n");
+        for f in &self.frames {
+            let _ = write!(s, "{},{}", f.index, f.name);
+            for v in f.channel_means.iter().chain(&f.light_means) {
+                let _ = write!(s, ",{v:.4}");
+            }
+            let _ = writeln!(
+                s,
+                ",{},{:.6},{:.6}",
+                f.saturated_pixels, f.raw_crosstalk, f.residual_crosstalk
+            );
+        }
+        s
+    }
+}
+
+/// What `glare crosstalk-metric --json` prints: the metric, the files written, the model and
+/// the elapsed time.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct MetricReport {
+    pub metric: CrosstalkMetric,
+    /// The Fig. 6-style plot written, if any.
+    pub plot: Option<String>,
+    /// The CSV table written, if any.
+    pub csv: Option<String>,
+    pub model: String,
+    pub elapsed_s: f64,
+}
+
+impl MetricReport {
+    pub fn new(
+        metric: CrosstalkMetric,
+        corrector: &Corrector,
+        plot: Option<String>,
+        csv: Option<String>,
+        elapsed_s: f64,
+    ) -> Self {
+        let model = format!(
+            "means over each frame: raw channels minus dark; corrected lights = C·(means) (linear, not clamped), \
+             C from {}; residual = max |other light| / active light",
+            corrector
+                .matrix_file()
+                .map_or("the given matrix".into(), |p| p.display().to_string())
+        );
+        MetricReport {
+            metric,
+            plot,
+            csv,
+            model,
+            elapsed_s,
+        }
+    }
+}
+
 /// Computes the metric for a recording made with only `light` on.
 pub fn crosstalk_metric(
     recording: &Recording,

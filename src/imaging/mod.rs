@@ -41,11 +41,11 @@ pub use io::{
 };
 pub use metric::{
     crosstalk_figure, crosstalk_metric, crosstalk_metric_with_progress, crosstalk_ratio_figure,
-    name_color, CrosstalkMetric, MetricFrame,
+    name_color, CrosstalkMetric, MetricFrame, MetricReport,
 };
 pub use mix::{mix_frame, MixOptions};
 pub use recording::{natural_cmp, page_name, FrameInput, FrameRef, Recording};
 pub use sequence::{
-    correct_recording, file_part, FrameOutcome, FrameStatus, OutputFormat, SequenceOptions,
-    SequenceReport, MANIFEST,
+    correct_recording, file_part, CorrectReport, FrameOutcome, FrameStatus, OutputFormat,
+    SequenceOptions, SequenceReport, MANIFEST, REPORT,
 };

@@ -107,6 +107,63 @@ impl SequenceReport {
     }
 }
 
+/// The report `glare correct` keeps in its output directory (the whole [`CorrectReport`]).
+pub const REPORT: &str = "glare-correct-report.json";
+
+/// What `glare correct` reports: the correction's settings, the [`SequenceReport`], the files
+/// of the input directory that were not frames, the model and the elapsed time.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct CorrectReport {
+    /// The matrix file.
+    pub matrix: Option<String>,
+    pub lights: Vec<String>,
+    /// The output directory.
+    pub output: String,
+    pub output_format: OutputFormat,
+    /// Dark level per channel, counts.
+    pub dark: Vec<f64>,
+    /// The saturation level as set (`None`: each frame's largest count).
+    pub saturation: Option<u16>,
+    pub report: SequenceReport,
+    pub ignored_files: Vec<PathBuf>,
+    pub model: String,
+    pub elapsed_s: f64,
+}
+
+impl CorrectReport {
+    pub fn new(
+        corrector: &Corrector,
+        recording: &Recording,
+        options: &SequenceOptions,
+        report: SequenceReport,
+        elapsed_s: f64,
+    ) -> Self {
+        CorrectReport {
+            matrix: corrector.matrix_file().map(|p| p.display().to_string()),
+            lights: corrector.lights().to_vec(),
+            output: options.output.display().to_string(),
+            output_format: options.format,
+            dark: corrector.dark().to_vec(),
+            saturation: corrector.saturation_setting(),
+            report,
+            ignored_files: recording.ignored.clone(),
+            model: corrector.model(),
+            elapsed_s,
+        }
+    }
+
+    /// Writes the report as [`REPORT`] in the output directory (temporary file + rename).
+    pub fn write(&self) -> Result<PathBuf> {
+        let path = Path::new(&self.output).join(REPORT);
+        let text = serde_json::to_string_pretty(self).map_err(|e| GlareError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        write_atomic(&path, text.as_bytes())?;
+        Ok(path)
+    }
+}
+
 /// A light name as a file-name part: letters, digits, `-` and `_` kept, anything else `_`.
 pub fn file_part(name: &str) -> String {
     name.chars()

@@ -10,6 +10,77 @@ use serde::Serialize;
 /// Default number of wavelengths sampled across a band.
 pub const DEFAULT_SAMPLES: usize = 33;
 
+/// The paper's bound on the p = 1 angular dispersion over its LED spectra (section 4.3), degrees.
+pub const PAPER_P1_BOUND_DEG: f64 = 0.25;
+
+/// The band of an LED spectrum by `spec`: `half-max` (between the half-maximum crossings) or
+/// `power=F` (the central fraction F of the power); returns the band (nm) and its definition.
+pub fn spectrum_band(curve: &super::SpectralCurve, spec: &str) -> Result<((f64, f64), String)> {
+    match spec {
+        "half-max" => Ok((curve.half_maximum_band(), "half-maximum crossings".into())),
+        other => match other.strip_prefix("power=").map(str::parse::<f64>) {
+            Some(Ok(f)) => Ok((
+                curve.power_band(f)?,
+                format!("central {}% of the power", 100.0 * f),
+            )),
+            _ => Err(GlareError::invalid(
+                "--band",
+                other,
+                "half-max or power=F with 0 < F < 1, e.g. power=0.95",
+            )),
+        },
+    }
+}
+
+/// The band peak ± FWHM/2 of an LED given by its peak and full width at half maximum (nm).
+pub fn peak_band(peak_nm: f64, fwhm_nm: f64) -> Result<((f64, f64), String)> {
+    require_positive("--peak", peak_nm)?;
+    require_positive("--fwhm", fwhm_nm)?;
+    Ok((
+        (peak_nm - 0.5 * fwhm_nm, peak_nm + 0.5 * fwhm_nm),
+        "peak ± FWHM/2".into(),
+    ))
+}
+
+/// What `glare dispersion --json` prints: the dispersion, how the band was chosen, the paper's
+/// bound and whether it holds, the model and the elapsed time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct DispersionReport {
+    #[serde(flatten)]
+    pub dispersion: BandDispersion,
+    pub band_definition: String,
+    /// The spectrum file, if the band came from one.
+    pub spectrum: Option<String>,
+    pub paper_bound_p1_deg: f64,
+    /// p = 1 maximum angular dispersion below [`PAPER_P1_BOUND_DEG`].
+    pub within_paper_bound: bool,
+    pub model: String,
+    pub elapsed_s: f64,
+}
+
+impl DispersionReport {
+    pub fn new(
+        dispersion: BandDispersion,
+        band_definition: String,
+        spectrum: Option<String>,
+        elapsed_s: f64,
+    ) -> Self {
+        let model = format!(
+            "{}; geometrical optics (paper Eqs. 1–2) at {} wavelengths across the band",
+            dispersion.model, dispersion.samples
+        );
+        DispersionReport {
+            within_paper_bound: dispersion.p1_max_angular_dispersion_deg < PAPER_P1_BOUND_DEG,
+            dispersion,
+            band_definition,
+            spectrum,
+            paper_bound_p1_deg: PAPER_P1_BOUND_DEG,
+            model,
+            elapsed_s,
+        }
+    }
+}
+
 /// A quantity over a band: its values at the two band ends and its range over all samples.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Spread {

@@ -34,10 +34,14 @@ mod quadrature;
 mod transfer;
 
 pub use camera::{transmittance_from_csv_file, transmittance_from_csv_str, CameraResponse};
-pub use dispersion::{band_dispersion, BandDispersion, RainbowSpread, Spread, DEFAULT_SAMPLES};
+pub use dispersion::{
+    band_dispersion, peak_band, spectrum_band, BandDispersion, DispersionReport, RainbowSpread,
+    Spread, DEFAULT_SAMPLES, PAPER_P1_BOUND_DEG,
+};
 pub use quadrature::gauss_legendre;
 pub use transfer::{
-    CorrectionMethod, Overlap, TransferMatrix, ILL_CONDITIONED, MATRIX_FORMAT, SINGULAR,
+    AscSource, CorrectionMethod, MatrixRecord, MatrixReport, Overlap, TransferMatrix,
+    ILL_CONDITIONED, MATRIX_FORMAT, SINGULAR,
 };
 
 use crate::error::{GlareError, Result};

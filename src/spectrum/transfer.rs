@@ -22,7 +22,7 @@
 use crate::error::{GlareError, Result};
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use super::{integrate_product, CameraResponse, SpectralCurve};
 
@@ -327,30 +327,92 @@ impl TransferMatrix {
     /// `transfer_normalized`, `correction`, `correction_method`, `condition_number`, and the
     /// diagnostics.
     pub fn to_json(&self) -> Value {
-        json!({
-            "format": MATRIX_FORMAT,
-            "version": 1,
-            "lights": self.lights,
-            "channels": self.channels,
-            "transfer": self.raw,
-            "transfer_normalized": self.normalized,
-            "column_max": self.column_max,
-            "correction": self.correction,
-            "correction_method": self.method,
-            "correction_note": match self.method {
-                CorrectionMethod::Inverse => "C = inverse of transfer_normalized (paper Eq. 13)".to_string(),
+        serde_json::to_value(self.record()).expect("a matrix record serialises")
+    }
+
+    /// The matrix file as a typed record (what [`TransferMatrix::to_json`] writes).
+    pub fn record(&self) -> MatrixRecord {
+        MatrixRecord {
+            format: MATRIX_FORMAT.to_string(),
+            version: 1,
+            lights: self.lights.clone(),
+            channels: self.channels.clone(),
+            transfer: self.raw.clone(),
+            transfer_normalized: self.normalized.clone(),
+            column_max: self.column_max.clone(),
+            correction: self.correction.clone(),
+            correction_method: self.method,
+            correction_note: match self.method {
+                CorrectionMethod::Inverse => {
+                    "C = inverse of transfer_normalized (paper Eq. 13)".to_string()
+                }
                 CorrectionMethod::PseudoInverse => format!(
                     "C = least-squares pseudo-inverse (TᵀT)⁻¹Tᵀ of transfer_normalized: {} channels > {} lights",
-                    self.channels.len(), self.lights.len()
+                    self.channels.len(),
+                    self.lights.len()
                 ),
             },
-            "condition_number": self.condition_number,
-            "condition_number_raw": self.condition_number_raw,
-            "singular_values": self.singular_values,
-            "overlap": self.overlap,
-            "warnings": self.warnings,
-            "source": self.source,
-        })
+            condition_number: self.condition_number,
+            condition_number_raw: self.condition_number_raw,
+            singular_values: self.singular_values.clone(),
+            overlap: self.overlap.clone(),
+            warnings: self.warnings.clone(),
+            source: self.source.clone(),
+        }
+    }
+
+    /// An error when `max` is given and the condition number exceeds it, naming the two lights
+    /// that overlap (the default limits are [`ILL_CONDITIONED`], a warning, and [`SINGULAR`]).
+    pub fn check_condition(&self, max: Option<f64>) -> Result<()> {
+        let Some(max) = max else { return Ok(()) };
+        crate::error::require_positive("--max-condition", max)?;
+        if self.condition_number > max {
+            let o = &self.overlap;
+            return Err(GlareError::invalid(
+                "transfer matrix",
+                format!("condition number {:.3e}", self.condition_number),
+                format!(
+                    "at most --max-condition {max}: lights {} and {} overlap",
+                    o.lights[0], o.lights[1]
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// ASC from files: `lights` are (name, LED spectrum CSV), `camera` the channel
+    /// sensitivities CSV, `lens` an optional transmittance CSV. The files are named in the
+    /// matrix's `source` ([`AscSource`]).
+    pub fn from_spectrum_files(
+        lights: &[(String, std::path::PathBuf)],
+        camera: &std::path::Path,
+        lens: Option<&std::path::Path>,
+    ) -> Result<Self> {
+        let curves = lights
+            .iter()
+            .map(|(n, p)| Ok((n.clone(), SpectralCurve::from_csv_file(p)?)))
+            .collect::<Result<Vec<_>>>()?;
+        let response = CameraResponse::from_csv_file(camera)?;
+        let lens_curve = lens.map(super::transmittance_from_csv_file).transpose()?;
+        let source = AscSource {
+            method: "ASC".into(),
+            light_files: lights
+                .iter()
+                .map(|(_, p)| p.display().to_string())
+                .collect(),
+            camera: camera.display().to_string(),
+            lens: lens.map(|p| p.display().to_string()),
+        };
+        let source = serde_json::to_value(source).expect("an ASC source serialises");
+        Self::from_spectra(&curves, &response, lens_curve.as_ref(), source)
+    }
+
+    /// The model line of an ASC matrix (with or without a lens curve).
+    pub fn asc_model(lens: bool) -> String {
+        format!(
+            "ASC (paper Eqs. 11–13): t_ki = ∫ L_i S_k{} dλ, exact for piecewise-linear curves (zero outside each table)",
+            if lens { " T_lens" } else { "" }
+        )
     }
 
     /// Reads a matrix file written by [`TransferMatrix::to_json`] (or any JSON with `lights`,
@@ -413,6 +475,64 @@ impl TransferMatrix {
         })?;
         Self::from_json_str(&text, &path.display().to_string())
     }
+}
+
+/// The matrix file `glare crosstalk --out` and `glare calibrate --out` write and `glare
+/// correct` reads (see [`TransferMatrix::record`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MatrixRecord {
+    /// [`MATRIX_FORMAT`].
+    pub format: String,
+    pub version: u32,
+    /// Light names (columns of T, rows of C).
+    pub lights: Vec<String>,
+    /// Channel names (rows of T, columns of C).
+    pub channels: Vec<String>,
+    /// Raw T, `[channel][light]`.
+    pub transfer: Vec<Vec<f64>>,
+    /// T with each column scaled to a largest entry of 1.
+    pub transfer_normalized: Vec<Vec<f64>>,
+    /// The normalisation factors (largest raw entry per light).
+    pub column_max: Vec<f64>,
+    /// C, `[light][channel]`.
+    pub correction: Vec<Vec<f64>>,
+    pub correction_method: CorrectionMethod,
+    /// How C was obtained, in words (states the pseudo-inverse).
+    pub correction_note: String,
+    /// 2-norm condition number of `transfer_normalized`.
+    pub condition_number: f64,
+    pub condition_number_raw: f64,
+    pub singular_values: Vec<f64>,
+    pub overlap: Overlap,
+    pub warnings: Vec<String>,
+    /// How T was obtained ([`AscSource`] for ASC; the calibration for ISC).
+    pub source: Value,
+}
+
+/// The `source` of an ASC matrix: the files it was integrated from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AscSource {
+    /// "ASC".
+    pub method: String,
+    /// The LED spectra, in the order of the lights.
+    pub light_files: Vec<String>,
+    pub camera: String,
+    pub lens: Option<String>,
+}
+
+/// What `glare crosstalk` and `glare calibrate` print as JSON: the matrix file's keys, where
+/// it was written, per-light details `C` (ISC: the calibration of each light), the model and
+/// the elapsed time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MatrixReport<C = ()> {
+    #[serde(flatten)]
+    pub matrix: MatrixRecord,
+    /// The matrix file written (`--out`), if any.
+    pub matrix_file: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub calibration: Option<C>,
+    pub model: String,
+    pub elapsed_s: f64,
 }
 
 #[derive(Deserialize)]
