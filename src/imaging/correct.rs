@@ -684,8 +684,8 @@ mod simd {
                 _mm256_storeu_si256(t.as_mut_ptr() as *mut __m256i, v);
                 t.iter().map(|&x| u64::from(x)).sum::<u64>()
             };
-            for c in 0..3 {
-                acc.sums[c] += total(sums[c]);
+            for (a, &v) in acc.sums.iter_mut().zip(&sums) {
+                *a += total(v);
             }
             for i in 0..L {
                 acc.low[i] += total(low[i]);
