@@ -1,10 +1,12 @@
-// Quick look at a rendered frame: writes 8-bit previews next to it.
+// Quick look at a rendered frame (PNG or TIFF): writes an 8-bit preview next to it.
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let path = std::path::Path::new(&args[1]);
     let gain: f64 = args.get(2).and_then(|g| g.parse().ok()).unwrap_or(1.0);
-    let (w, h, rgb) = glare::render::io::read_png_rgb16(path).unwrap();
-    let img = glare::render::preview::rgb8(w, h, &rgb, gain).unwrap();
+    let frame = glare::imaging::read_frame(path).unwrap();
+    let (w, h) = (frame.width(), frame.height());
+    let gain = gain * 65535.0 / f64::from(frame.max_count());
+    let img = glare::render::preview::rgb8(w, h, frame.data(), gain).unwrap();
     let cx: f64 = args
         .get(3)
         .and_then(|g| g.parse().ok())

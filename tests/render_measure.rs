@@ -1,8 +1,9 @@
 //! Round trip: rendered frames of known shape, measured back (issue 11). Small frames keep the
 //! suite fast; the 1024² default is exercised by the CLI tests and `glare render`.
 
-use glare::measure::{measure_frame, measure_recording, CorrectionMatrix, MeasureSetup};
-use glare::render::{FrameParams, RenderSettings, Renderer};
+use glare::imaging::{Frame, Recording};
+use glare::measure::{measure_frame, measure_recording, MeasureSetup};
+use glare::render::{FrameFormat, FrameParams, RenderSettings, Renderer};
 use glare::scene::Scene;
 use std::path::Path;
 
@@ -14,9 +15,7 @@ fn encoding_scene(frame_px: u32) -> Scene {
 }
 
 fn setup_for(renderer: &Renderer, scene: &Scene) -> MeasureSetup {
-    let matrix =
-        CorrectionMatrix::from_matrix_json(renderer.transfer_matrix_json(), "renderer").unwrap();
-    MeasureSetup::new(scene, matrix, u16::MAX).unwrap()
+    MeasureSetup::new(scene, renderer.transfer_matrix().clone(), None).unwrap()
 }
 
 #[test]
@@ -40,7 +39,7 @@ fn ellipsoid_round_trip_recovers_points_and_shape_with_clipping() {
             ..FrameParams::of_scene(&scene)
         };
         let frame = renderer.render(&params, k).unwrap();
-        let m = measure_frame(&setup, "f", "f.png", frame.width, frame.height, &frame.rgb);
+        let m = measure_frame(&setup, "f", "f.png", &frame.frame);
         assert!(m.error.is_none(), "{m:?}");
         for t in &frame.truth.glare_points {
             let near = m
@@ -103,7 +102,7 @@ fn unclipped_frame_has_no_clipping_flag() {
     };
     let frame = renderer.render(&params, 0).unwrap();
     assert_eq!(frame.truth.clipped_pixels, vec![0, 0, 0]);
-    let m = measure_frame(&setup, "f", "f.png", frame.width, frame.height, &frame.rgb);
+    let m = measure_frame(&setup, "f", "f.png", &frame.frame);
     assert!(!m.flags.iter().any(|f| f.contains("clip")), "{:?}", m.flags);
     assert!(m.shape.is_some(), "{:?}", m.flags);
 }
@@ -114,19 +113,13 @@ fn empty_and_glare_free_frames_give_flagged_rows() {
     let renderer = Renderer::new(&scene, &RenderSettings::default()).unwrap();
     let setup = setup_for(&renderer, &scene);
     // no drop: a uniform background
-    let flat = vec![20_000u16; 256 * 256 * 3];
-    let m = measure_frame(&setup, "flat", "flat.png", 256, 256, &flat);
+    let flat = Frame::new(256, 256, 3, 16, vec![20_000u16; 256 * 256 * 3]).unwrap();
+    let m = measure_frame(&setup, "flat", "flat.png", &flat);
     assert!(m.flags.iter().any(|f| f == "no_drop"), "{:?}", m.flags);
     assert!(m.shape.is_none() && m.glare_points.is_empty());
     // all black
-    let m = measure_frame(
-        &setup,
-        "black",
-        "black.png",
-        256,
-        256,
-        &vec![0u16; 256 * 256 * 3],
-    );
+    let black = Frame::new(256, 256, 3, 16, vec![0u16; 256 * 256 * 3]).unwrap();
+    let m = measure_frame(&setup, "black", "black.png", &black);
     assert!(m.flags.iter().any(|f| f == "no_drop"), "{:?}", m.flags);
     // a drop without lateral lights
     let dark = RenderSettings {
@@ -135,7 +128,7 @@ fn empty_and_glare_free_frames_give_flagged_rows() {
     };
     let renderer = Renderer::new(&scene, &dark).unwrap();
     let frame = renderer.render(&FrameParams::of_scene(&scene), 0).unwrap();
-    let m = measure_frame(&setup, "dark", "dark.png", 256, 256, &frame.rgb);
+    let m = measure_frame(&setup, "dark", "dark.png", &frame.frame);
     assert!(m.silhouette.is_some());
     for light in ["red", "green"] {
         assert!(
@@ -146,9 +139,11 @@ fn empty_and_glare_free_frames_give_flagged_rows() {
         );
     }
     assert!(m.shape.is_none());
-    // wrong sample count
-    let m = measure_frame(&setup, "short", "short.png", 256, 256, &flat[..100]);
+    // a frame the correction cannot take (one channel)
+    let gray = Frame::new(256, 256, 1, 16, vec![1000u16; 256 * 256]).unwrap();
+    let m = measure_frame(&setup, "gray", "gray.png", &gray);
     assert_eq!(m.flags, vec!["unreadable".to_string()]);
+    assert!(m.error.as_deref().is_some_and(|e| e.contains("channels")));
 }
 
 fn file_digest(path: &Path) -> (u64, Vec<u8>) {
@@ -170,17 +165,25 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
         rotation_deg: 30.0,
         ..FrameParams::of_scene(&scene)
     };
-    let report =
-        glare::render::render_sequence(&renderer, &[params.clone(), params], &input, false, &|| {})
-            .unwrap();
+    let sequence = [params.clone(), params];
+    let report = glare::render::render_sequence(
+        &renderer,
+        &sequence,
+        &input,
+        FrameFormat::Png,
+        false,
+        &|| {},
+    )
+    .unwrap();
     assert_eq!(report.rendered, 2);
     std::fs::write(input.join("frame_00002.png"), b"not a png").unwrap();
     std::fs::write(input.join("frame_00003.png"), b"").unwrap();
-    let files = glare::measure::list_frames(&input).unwrap();
+    let recording = Recording::open(&input).unwrap();
+    let files = recording.files.clone();
     assert_eq!(files.len(), 4);
     let before: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
     let setup = setup_for(&renderer, &scene);
-    let first = measure_recording(&setup, &files, &out, true, true, &|| {}).unwrap();
+    let first = measure_recording(&setup, &recording, &out, true, true, &|| {}).unwrap();
     let flags: Vec<_> = first.frames.iter().map(|m| m.flags.clone()).collect();
     assert!(
         first.frames[0].shape.is_some() && first.frames[1].shape.is_some(),
@@ -198,7 +201,7 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     assert_eq!(csv.lines().count(), 5, "{csv}");
     assert!(out.join("overlays/frame_00000.png").is_file() && out.join("aspect.png").is_file());
     // resume: every frame reused, same results
-    let again = measure_recording(&setup, &files, &out, true, true, &|| {}).unwrap();
+    let again = measure_recording(&setup, &recording, &out, true, true, &|| {}).unwrap();
     assert_eq!(again.reused, 4);
     for (a, b) in again.frames.iter().zip(&first.frames) {
         assert_eq!(
@@ -220,14 +223,82 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
 }
 
 #[test]
-fn sessile_scenes_are_refused_by_name() {
-    let scene = Scene::paper_rig(); // γ = 80°
-    let err = Renderer::new(&scene, &RenderSettings::default())
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(
-        err.contains("droplet.contact_angle_deg") && err.contains("80"),
-        "{err}"
+fn tiff_frames_8_and_16_bit_and_multi_page_are_measured() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rendered, pages, out) = (
+        dir.path().join("tiff"),
+        dir.path().join("pages"),
+        dir.path().join("out"),
     );
+    let scene = encoding_scene(256);
+    let renderer = Renderer::new(&scene, &RenderSettings::default()).unwrap();
+    let params: Vec<FrameParams> = [(1.2, 30.0), (1.3, 60.0)]
+        .iter()
+        .map(|&(aspect, rotation_deg)| FrameParams {
+            aspect,
+            rotation_deg,
+            ..FrameParams::of_scene(&scene)
+        })
+        .collect();
+    glare::render::render_sequence(
+        &renderer,
+        &params,
+        &rendered,
+        FrameFormat::Tiff,
+        false,
+        &|| {},
+    )
+    .unwrap();
+    let frames: Vec<Frame> = (0..2)
+        .map(|k| glare::imaging::read_frame(&rendered.join(format!("frame_{k:05}.tiff"))).unwrap())
+        .collect();
+    assert!(frames
+        .iter()
+        .all(|f| f.bit_depth() == 16 && f.channels() == 3));
+    // one multi-page TIFF of both frames, and an 8-bit copy of the first
+    std::fs::create_dir_all(&pages).unwrap();
+    glare::imaging::write_tiff_pages(&pages.join("seq.tiff"), &frames).unwrap();
+    let eight: Vec<u16> = frames[0].data().iter().map(|&v| v >> 8).collect();
+    let eight = Frame::new(256, 256, 3, 8, eight).unwrap();
+    glare::imaging::write_frame(&pages.join("eight.tif"), &eight).unwrap();
+    let setup = setup_for(&renderer, &scene);
+    let direct = measure_recording(
+        &setup,
+        &Recording::open(&rendered).unwrap(),
+        &out.join("a"),
+        false,
+        false,
+        &|| {},
+    )
+    .unwrap();
+    let paged = measure_recording(
+        &setup,
+        &Recording::open(&pages).unwrap(),
+        &out.join("b"),
+        false,
+        false,
+        &|| {},
+    )
+    .unwrap();
+    let names: Vec<&str> = paged.frames.iter().map(|m| m.frame.as_str()).collect();
+    assert_eq!(names, ["eight", "seq.00000", "seq.00001"]);
+    for (m, (a, phi)) in direct.frames.iter().zip([(1.2, 30.0), (1.3, 60.0)]) {
+        let s = m.shape.as_ref().unwrap_or_else(|| panic!("{:?}", m.flags));
+        assert!(
+            (s.aspect - a).abs() < 0.02 && (s.rotation_deg - phi).abs() < 2.0,
+            "{s:?}"
+        );
+    }
+    // the pages measure as the single files; the 8-bit frame within 0.5 px
+    for (p, d) in paged.frames[1..].iter().zip(&direct.frames) {
+        assert_eq!(p.glare_points, d.glare_points);
+    }
+    for (e, d) in paged.frames[0]
+        .glare_points
+        .iter()
+        .zip(&direct.frames[0].glare_points)
+    {
+        let off = (e.sensor_px[0] - d.sensor_px[0]).hypot(e.sensor_px[1] - d.sensor_px[1]);
+        assert!(e.light == d.light && off < 0.5, "{e:?} {d:?}");
+    }
 }

@@ -5,20 +5,24 @@ use crate::cli::common::{self, Timer};
 use anyhow::{Context, Result};
 use clap::Args;
 use glare::render::{
-    noise::SensorModel, render_sequence, RenderSettings, Renderer, Schedule, ScheduleValue,
+    noise::SensorModel, render_sequence, FrameFormat, RenderSettings, Renderer, Schedule,
+    ScheduleValue,
 };
 use glare::scene::Scene;
 use glare::GlareError;
 use serde_json::json;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
     /// Scene file (TOML); default: the paper's section 4.2 rig (free 2 mm drop, red right and green left at θ = 95°, Φ = 45°, blue backlight).
     pub scene: Option<PathBuf>,
-    /// Output directory: frame_NNNNN.png (16-bit RGB) and frame_NNNNN.truth.json.
+    /// Output directory: frame_NNNNN.png or .tiff (16-bit RGB) and frame_NNNNN.truth.json.
     #[arg(long)]
     pub out: PathBuf,
+    /// Frame file format: png or tiff (uncompressed), both 16-bit RGB.
+    #[arg(long, default_value = "png")]
+    pub format: String,
     /// Number of frames.
     #[arg(long, default_value_t = 1)]
     pub frames: usize,
@@ -78,14 +82,8 @@ fn per_light(field: &str, text: &str) -> Result<Vec<(String, ScheduleValue)>> {
 
 pub fn run(args: RenderArgs) -> Result<()> {
     let timer = Timer::start();
-    let scene = match &args.scene {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading scene file {}", path.display()))?;
-            Scene::from_toml(&text, &path.display().to_string())?
-        }
-        None => glare::ellipsoid::paper_encoding_scene(),
-    };
+    let scene = load_scene(args.scene.as_deref())?;
+    let format = FrameFormat::parse("--format", &args.format)?;
     let value = |field: &str, t: &Option<String>| -> Result<Option<ScheduleValue>> {
         Ok(t.as_deref()
             .map(|t| ScheduleValue::parse(field, t))
@@ -135,7 +133,9 @@ pub fn run(args: RenderArgs) -> Result<()> {
     }
     let renderer = Renderer::new(&scene, &settings)?;
     let bar = progress_bar(frames.len() as u64, "rendering");
-    let report = render_sequence(&renderer, &frames, &args.out, args.resume, &|| bar.inc(1))?;
+    let report = render_sequence(&renderer, &frames, &args.out, format, args.resume, &|| {
+        bar.inc(1)
+    })?;
     bar.finish_and_clear();
     let summary = json!({
         "out": args.out,
@@ -146,7 +146,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
         "settings": settings,
         "schedule": schedule,
         "lights": renderer.light_names(),
-        "transfer_matrix": renderer.transfer_matrix_json(),
+        "transfer_matrix": renderer.transfer_matrix().to_json(),
         "elapsed_s": timer.elapsed_s(),
     });
     if args.json {
@@ -175,6 +175,18 @@ pub fn run(args: RenderArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The scene of a TOML file, or the default scene of `render` and `measure`.
+pub fn load_scene(path: Option<&Path>) -> Result<Scene> {
+    Ok(match path {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading scene file {}", path.display()))?;
+            Scene::from_toml(&text, &path.display().to_string())?
+        }
+        None => glare::ellipsoid::paper_encoding_scene(),
+    })
 }
 
 /// A progress bar on stderr, hidden when stderr is not a terminal.

@@ -3,109 +3,28 @@
 use super::contour::{silhouette, Silhouette};
 use super::spots::{find_spots, Spot};
 use crate::error::{GlareError, Result};
-use crate::go::{self, GoOptions};
+use crate::geometry::SphericalCap;
+use crate::go::GoOptions;
+use crate::imaging::{CorrectionOptions, Corrector, Frame};
 use crate::render::lateral::sphere_point_px;
 use crate::render::Raster;
+use crate::rig;
 use crate::scene::{Media, Scene};
-use crate::units::rad_to_deg;
-use nalgebra::DMatrix;
+use crate::spectrum::TransferMatrix;
 use serde::Serialize;
-use serde_json::Value;
 use std::collections::BTreeMap;
-
-/// C: light images from channel counts, `l_i = Σ_k C_ik I_k`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CorrectionMatrix {
-    pub lights: Vec<String>,
-    pub channels: Vec<String>,
-    /// lights × channels.
-    pub correction: Vec<Vec<f64>>,
-    /// The matrix file it came from (JSON).
-    pub source: Value,
-}
-
-impl CorrectionMatrix {
-    /// From a matrix file (`lights`, `channels`, `transfer`: rows = channels, columns = lights):
-    /// columns normalised to a largest entry of 1, C = T̂⁻¹ (paper Eq. 13; least squares when
-    /// there are more channels than lights).
-    pub fn from_matrix_json(value: &Value, origin: &str) -> Result<Self> {
-        let bad = |what: &str| {
-            GlareError::invalid(
-                format!("{what} in {origin}"),
-                "missing or malformed",
-                "a matrix file with `lights`, `channels` and `transfer` (rows = channels)",
-            )
-        };
-        let names = |key: &str| -> Result<Vec<String>> {
-            value[key]
-                .as_array()
-                .ok_or_else(|| bad(key))?
-                .iter()
-                .map(|v| v.as_str().map(str::to_string).ok_or_else(|| bad(key)))
-                .collect()
-        };
-        let lights = names("lights")?;
-        let channels = names("channels")?;
-        let rows = value["transfer"]
-            .as_array()
-            .ok_or_else(|| bad("transfer"))?;
-        let (k, n) = (channels.len(), lights.len());
-        if rows.len() != k || k < n || n == 0 {
-            return Err(bad("transfer"));
-        }
-        let mut t = DMatrix::<f64>::zeros(k, n);
-        for (r, row) in rows.iter().enumerate() {
-            let row = row.as_array().ok_or_else(|| bad("transfer"))?;
-            if row.len() != n {
-                return Err(bad("transfer"));
-            }
-            for (c, v) in row.iter().enumerate() {
-                t[(r, c)] = v
-                    .as_f64()
-                    .filter(|v| v.is_finite())
-                    .ok_or_else(|| bad("transfer"))?;
-            }
-        }
-        for (c, light) in lights.iter().enumerate() {
-            let m = t.column(c).iter().fold(0.0f64, |a, v| a.max(*v));
-            if m.is_nan() || m <= 0.0 {
-                return Err(GlareError::invalid(
-                    format!("transfer column {light} in {origin}"),
-                    m,
-                    "a light some channel sees (> 0)",
-                ));
-            }
-            t.column_mut(c).scale_mut(1.0 / m);
-        }
-        let tt = t.transpose();
-        let c = (&tt * &t)
-            .try_inverse()
-            .map(|inv| inv * tt)
-            .ok_or_else(|| {
-                GlareError::invalid(
-                    format!("transfer in {origin}"),
-                    "singular",
-                    "a transfer matrix whose lights the channels can tell apart",
-                )
-            })?;
-        Ok(CorrectionMatrix {
-            lights,
-            channels,
-            correction: (0..n)
-                .map(|i| (0..k).map(|j| c[(i, j)]).collect())
-                .collect(),
-            source: value.clone(),
-        })
-    }
-}
 
 /// What a frame is measured against.
 #[derive(Debug, Clone)]
 pub struct MeasureSetup {
     pub scene: Scene,
-    pub matrix: CorrectionMatrix,
-    /// Stored value at and above which a raw sample counts as clipped.
-    pub saturation: u16,
+    /// The transfer matrix the frames are corrected with (paper Eq. 13).
+    pub matrix: TransferMatrix,
+    /// Its correction, with the clipping level.
+    pub corrector: Corrector,
+    /// Stored value at and above which a raw sample counts as clipped (`None`: the largest
+    /// count of each frame's bit depth).
+    pub saturation: Option<u16>,
     /// Pixels per mm in the focus plane (from the scene's camera).
     pub px_per_mm: f64,
     /// Relative index of the drop at each lateral light's peak (scene order).
@@ -115,7 +34,7 @@ pub struct MeasureSetup {
 }
 
 impl MeasureSetup {
-    pub fn new(scene: &Scene, matrix: CorrectionMatrix, saturation: u16) -> Result<Self> {
+    pub fn new(scene: &Scene, matrix: TransferMatrix, saturation: Option<u16>) -> Result<Self> {
         scene.validate()?;
         for name in scene
             .lights
@@ -123,14 +42,21 @@ impl MeasureSetup {
             .map(|l| &l.name)
             .chain([&scene.backlight.name])
         {
-            if !matrix.lights.contains(name) {
+            if !matrix.lights().contains(name) {
                 return Err(GlareError::invalid(
                     "matrix lights",
-                    matrix.lights.join(","),
+                    matrix.lights().join(","),
                     format!("a matrix with the scene's light `{name}`"),
                 ));
             }
         }
+        let corrector = Corrector::new(
+            &matrix,
+            &CorrectionOptions {
+                dark: Vec::new(),
+                saturation,
+            },
+        )?;
         let media = Media::resolve(
             &scene.droplet.medium,
             &scene.surrounding,
@@ -150,6 +76,7 @@ impl MeasureSetup {
             px_per_mm: scene.camera.pinhole()?.pixels_per_mm(),
             scene: scene.clone(),
             matrix,
+            corrector,
             saturation,
             m,
             shape: super::shape::ShapeInverse::new(scene)?,
@@ -224,55 +151,36 @@ impl FrameMeasurement {
     }
 }
 
-/// Each light's image from interleaved counts (`matrix.channels` per pixel): `l_i = Σ_k C_ik I_k`
-/// (paper Eq. 13).
-pub fn corrected_planes(matrix: &CorrectionMatrix, data: &[u16], npx: usize) -> Vec<Vec<f32>> {
-    let nch = matrix.channels.len();
-    let mut planes = vec![vec![0.0f32; npx]; matrix.lights.len()];
-    for p in 0..npx.min(data.len() / nch.max(1)) {
-        let px = &data[p * nch..(p + 1) * nch];
-        for (plane, row) in planes.iter_mut().zip(&matrix.correction) {
-            plane[p] = row.iter().zip(px).map(|(c, &v)| c * v as f64).sum::<f64>() as f32;
-        }
-    }
-    planes
+/// Each light's corrected image `l = C·I` (paper Eq. 13, float, not clamped) in the matrix's
+/// light order, and the clipping mask (any channel at or above the saturation level).
+pub fn corrected_planes(setup: &MeasureSetup, frame: &Frame) -> Result<(Vec<Vec<f32>>, Vec<bool>)> {
+    let c = setup.corrector.correct_float(frame)?;
+    let mask = c.mask.data.iter().map(|&m| m != 0).collect();
+    Ok((c.lights.into_iter().map(|p| p.data).collect(), mask))
 }
 
-/// Measures one frame of interleaved counts (`channels` per pixel, the matrix's channel order).
+/// Measures one recorded frame (3 channels in the matrix's channel order).
 pub fn measure_frame(
     setup: &MeasureSetup,
     frame: &str,
     file: &str,
-    width: u32,
-    height: u32,
-    data: &[u16],
+    image: &Frame,
 ) -> FrameMeasurement {
-    let nch = setup.matrix.channels.len();
-    let npx = width as usize * height as usize;
-    if data.len() != npx * nch || npx == 0 {
-        return FrameMeasurement::unreadable(
-            frame,
-            file,
-            &format!("{} samples for {width}×{height}×{nch}", data.len()),
-        );
-    }
+    let (width, height) = (image.width(), image.height());
+    let npx = image.pixels();
     let raster = Raster {
         width,
         height,
         px_per_mm: setup.px_per_mm,
     };
-    let planes = corrected_planes(&setup.matrix, data, npx);
-    // clipping mask
-    let mut clipped = vec![false; npx];
-    for (p, c) in clipped.iter_mut().enumerate() {
-        *c = data[p * nch..(p + 1) * nch]
-            .iter()
-            .any(|&v| v >= setup.saturation);
-    }
+    let (planes, clipped) = match corrected_planes(setup, image) {
+        Ok(p) => p,
+        Err(e) => return FrameMeasurement::unreadable(frame, file, &e.to_string()),
+    };
     let index = |name: &str| {
         setup
             .matrix
-            .lights
+            .lights()
             .iter()
             .position(|l| l == name)
             .unwrap_or(0)
@@ -280,7 +188,7 @@ pub fn measure_frame(
     let mut flags = Vec::new();
     let mean_intensity = setup
         .matrix
-        .lights
+        .lights()
         .iter()
         .zip(&planes)
         .map(|(n, p)| {
@@ -503,16 +411,20 @@ fn erode_to_contour(mask: &[bool], sil: &Silhouette, raster: &Raster) -> Vec<boo
         .collect()
 }
 
-/// Predicted glare points of lateral light `li` (GO visible orders) on the sphere of the
-/// contour's size: (p, relative intensity, sensor position).
+/// Predicted glare points of lateral light `li`: the rig module's visible (bright enough and,
+/// on a sessile scene, on the cap) GO orders on the sphere of the contour's size, as
+/// (p, relative intensity, sensor position).
 fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u32, f64, [f64; 2])> {
     let Some(sil) = sil else { return Vec::new() };
-    let light = &setup.scene.lights[li];
-    let position = light.position();
-    let Ok(plane) = position.scattering_plane() else {
-        return Vec::new();
-    };
-    let Ok(camera) = setup.scene.camera.pinhole() else {
+    let (Ok(camera), Ok(cap)) = (
+        setup.scene.camera.pinhole(),
+        setup
+            .scene
+            .droplet
+            .contact_angle_deg
+            .map(SphericalCap::new)
+            .transpose(),
+    ) else {
         return Vec::new();
     };
     let radius_mm = 0.25 * (sil.width_px + sil.height_px) / setup.px_per_mm;
@@ -521,16 +433,19 @@ fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u3
         threshold: setup.scene.study.visibility_threshold,
         ..GoOptions::default()
     };
-    let theta = rad_to_deg(plane.scattering_angle_rad());
-    go::glare_points(setup.m[li], theta, &options)
-        .unwrap_or_default()
-        .into_iter()
-        .filter(|g| g.visible)
+    let position = setup.scene.lights[li].position();
+    let Ok(points) = rig::glare_points(setup.m[li], &position, cap.as_ref(), &options) else {
+        return Vec::new();
+    };
+    points
+        .glare_points
+        .iter()
+        .filter(|g| g.go.visible)
         .filter_map(|g| {
-            let px = sphere_point_px(radius_mm, &plane, &camera, g.w)?;
+            let px = sphere_point_px(radius_mm, g, &camera)?;
             Some((
-                g.p,
-                g.relative_intensity.unwrap_or(1.0),
+                g.go.p,
+                g.go.relative_intensity.unwrap_or(1.0),
                 [px[0] + sil.axis_u_px, px[1] + sil.centre_v_px],
             ))
         })

@@ -3,8 +3,11 @@
 //! each light's channel with their order attributed from the rig's prediction, Δ per light
 //! (paper Fig. 14b), (A, φ) from the ellipsoid inverse, and flags.
 //!
-//! - **Correction.** `l = C·I` per pixel, C the inverse of the column-normalised transfer
-//!   matrix: each light's image in the counts of its brightest channel.
+//! - **Correction.** `l = C·I` per pixel by the colour module's [`crate::imaging::Corrector`],
+//!   C the inverse of the column-normalised transfer matrix (`--matrix`, or the scene's ASC
+//!   matrix [`crate::render::scene_transfer_matrix`]): each light's image in the counts of its
+//!   brightest channel. Frames are read by [`crate::imaging::Recording`]: PNG and TIFF, 8- or
+//!   16-bit RGB, every page of a multi-page TIFF.
 //! - **Contour** ([`contour::silhouette`]): marching squares on the backlight's image at half
 //!   the clear background (the median of the frame border); the closed contour of largest
 //!   area. Axis = centre of the horizontal extent, from parabolas fitted at the extremes.
@@ -35,7 +38,6 @@ pub mod shape;
 pub mod spots;
 
 pub use frame::{
-    corrected_planes, measure_frame, CorrectionMatrix, FrameMeasurement, MeasureSetup,
-    MeasuredPoint, ShapeEstimate,
+    corrected_planes, measure_frame, FrameMeasurement, MeasureSetup, MeasuredPoint, ShapeEstimate,
 };
-pub use sequence::{frames_json, list_frames, measure_recording, MeasureReport, CSV_FILE};
+pub use sequence::{frames_json, measure_recording, MeasureReport, CSV_FILE};

@@ -3,6 +3,7 @@
 
 use super::frame::{corrected_planes, FrameMeasurement, MeasureSetup};
 use crate::error::Result;
+use crate::imaging::Frame;
 use crate::render::preview::{gray8, png_bytes, rgb8};
 use image::{Rgb, RgbImage};
 
@@ -14,15 +15,13 @@ const GAP: u32 = 6;
 /// corrected images, magenta on the frame).
 pub fn overlay_png(
     setup: &MeasureSetup,
-    width: u32,
-    height: u32,
-    data: &[u16],
+    image: &Frame,
     m: &FrameMeasurement,
     zoom: u32,
 ) -> Result<Vec<u8>> {
     let zoom = zoom.clamp(1, 8);
-    let npx = width as usize * height as usize;
-    let planes = corrected_planes(&setup.matrix, data, npx);
+    let (width, height) = (image.width(), image.height());
+    let (planes, _) = corrected_planes(setup, image)?;
     // crop: the contour's box grown by 30 %, or the whole frame
     let (cx, cy, half) = match &m.silhouette {
         Some(s) => (
@@ -81,13 +80,14 @@ pub fn overlay_png(
     };
     let arm = 4 * zoom as i64;
     let mut panels = Vec::new();
-    let mut frame = crop(&rgb8(width, height, data, 1.0)?);
+    let gain = 65535.0 / f64::from(image.max_count());
+    let mut frame = crop(&rgb8(width, height, image.data(), gain)?);
     contour(&mut frame);
     for p in &m.glare_points {
         mark(&mut frame, p.sensor_px, Rgb([255, 0, 255]), arm);
     }
     panels.push(frame);
-    for (name, plane) in setup.matrix.lights.iter().zip(&planes) {
+    for (name, plane) in setup.matrix.lights().iter().zip(&planes) {
         let mut hi = 0.0f64;
         for y in y0..y0 + ch {
             for x in x0..x0 + cw {

@@ -4,95 +4,26 @@
 
 use super::frame::{measure_frame, FrameMeasurement, MeasureSetup};
 use crate::error::{GlareError, Result};
+use crate::imaging::{write_atomic, FrameInput, FrameRef, Recording};
 use crate::plot::{self, Figure, ImageFormat, Series};
-use crate::render::io::{read_png_rgb16, write_atomic};
-use rayon::prelude::*;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::time::Instant;
 
 /// Name of the table of results.
 pub const CSV_FILE: &str = "measurements.csv";
 
-/// The frames of `input`: the file itself, or a directory's `*.png` (not `*.truth.json`,
-/// not hidden), in natural order.
-pub fn list_frames(input: &Path) -> Result<Vec<PathBuf>> {
-    let io = |e: std::io::Error| GlareError::Io {
-        path: input.display().to_string(),
-        message: e.to_string(),
-    };
-    if input.is_file() {
-        return Ok(vec![input.to_path_buf()]);
-    }
-    if !input.is_dir() {
-        return Err(GlareError::Io {
-            path: input.display().to_string(),
-            message: "no such file or directory".into(),
-        });
-    }
-    let mut files: Vec<PathBuf> = std::fs::read_dir(input)
-        .map_err(io)?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| {
-            let name = p
-                .file_name()
-                .map(|n| n.to_string_lossy().to_lowercase())
-                .unwrap_or_default();
-            p.is_file() && !name.starts_with('.') && (name.ends_with(".png"))
-        })
-        .collect();
-    files.sort_by_key(|p| natural_key(p));
-    if files.is_empty() {
-        return Err(GlareError::invalid(
-            "--input",
-            input.display(),
-            "a frame file or a directory with *.png frames",
-        ));
-    }
-    Ok(files)
-}
-
-fn natural_key(p: &Path) -> Vec<(String, u64)> {
-    let name = p
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let mut out = Vec::new();
-    let mut text = String::new();
-    let mut digits = String::new();
-    for ch in name.chars() {
-        if ch.is_ascii_digit() {
-            digits.push(ch);
-        } else {
-            if !digits.is_empty() {
-                out.push((
-                    std::mem::take(&mut text),
-                    digits.parse().unwrap_or(u64::MAX),
-                ));
-                digits.clear();
-            }
-            text.push(ch);
-        }
-    }
-    out.push((text, digits.parse().unwrap_or(0)));
-    out
-}
-
 /// What a measured recording produced.
 #[derive(Debug, Clone)]
 pub struct MeasureReport {
+    /// One row per frame, in recording order (file, page).
     pub frames: Vec<FrameMeasurement>,
     /// Frames taken from an earlier run.
     pub reused: usize,
     pub files: Vec<PathBuf>,
     pub elapsed_s: f64,
-}
-
-fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default()
 }
 
 /// What the measurement of a frame depends on besides the file: the scene, the matrix, the
@@ -101,7 +32,7 @@ fn stem(p: &Path) -> String {
 fn setup_key(setup: &MeasureSetup) -> String {
     let text = json!({
         "scene": setup.scene,
-        "matrix": setup.matrix.source,
+        "matrix": setup.matrix.to_json(),
         "saturation": setup.saturation,
         "version": env!("CARGO_PKG_VERSION"),
     })
@@ -125,11 +56,14 @@ fn fingerprint(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// Measures every frame of `inputs` into `out_dir`; writes the CSV, `measurements.json` and
-/// the plots. `on_frame` is called once per finished frame.
+/// Measures every frame of `recording` (PNG/TIFF files, every page of a multi-page TIFF) into
+/// `out_dir`, in parallel and streaming; writes the CSV, the plots and, per frame,
+/// `frames/<name>.json` (reused when `resume` and the input file and setup are unchanged). A
+/// frame that cannot be read gets a flagged row; the others go on. `on_frame` is called once
+/// per finished frame.
 pub fn measure_recording(
     setup: &MeasureSetup,
-    inputs: &[PathBuf],
+    recording: &Recording,
     out_dir: &Path,
     resume: bool,
     overlays: bool,
@@ -137,71 +71,109 @@ pub fn measure_recording(
 ) -> Result<MeasureReport> {
     let start = Instant::now();
     let cache = out_dir.join("frames");
+    let mut dirs = vec![cache.clone()];
     if overlays {
-        let dir = out_dir.join("overlays");
-        std::fs::create_dir_all(&dir).map_err(|e| GlareError::Io {
+        dirs.push(out_dir.join("overlays"));
+    }
+    for dir in &dirs {
+        std::fs::create_dir_all(dir).map_err(|e| GlareError::Io {
             path: dir.display().to_string(),
             message: e.to_string(),
         })?;
     }
-    std::fs::create_dir_all(&cache).map_err(|e| GlareError::Io {
-        path: cache.display().to_string(),
-        message: e.to_string(),
-    })?;
     let key = setup_key(setup);
-    let results: Vec<(FrameMeasurement, bool)> = inputs
-        .par_iter()
-        .map(|path| {
-            let name = stem(path);
-            let file = path.display().to_string();
-            let cached = cache.join(format!("{name}.json"));
-            let print = format!("{}/{key}", fingerprint(path));
-            if resume {
-                if let Some(m) = std::fs::read_to_string(&cached)
-                    .ok()
-                    .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-                    .filter(|v| v["input_fingerprint"] == json!(print))
-                    .and_then(|v| {
-                        serde_json::from_value::<FrameMeasurement>(v["measurement"].clone()).ok()
-                    })
-                {
-                    on_frame();
-                    return Ok((m, true));
+    let prints: Vec<String> = recording.files.iter().map(|p| fingerprint(p)).collect();
+    let print_of = |r: &FrameRef| format!("{}/{}/{key}", prints[r.file_index], r.page);
+    let cached = |name: &str, print: &str| -> Option<FrameMeasurement> {
+        let text = std::fs::read_to_string(cache.join(format!("{name}.json"))).ok()?;
+        let v: Value = serde_json::from_str(&text).ok()?;
+        (v["input_fingerprint"] == json!(print))
+            .then(|| serde_json::from_value(v["measurement"].clone()).ok())
+            .flatten()
+    };
+    // the skip test sees only the name: find the frame's file by the name's stem
+    let skip = |name: &str| {
+        resume
+            && recording.files.iter().enumerate().any(|(i, f)| {
+                let page = name
+                    .strip_prefix(&format!("{}.", file_stem(f)))
+                    .and_then(|p| p.parse::<usize>().ok());
+                let page = if name == file_stem(f) { Some(0) } else { page };
+                page.is_some_and(|page| {
+                    cached(name, &format!("{}/{page}/{key}", prints[i])).is_some()
+                })
+            })
+    };
+    let results: Mutex<Vec<(FrameRef, FrameMeasurement, bool)>> = Mutex::new(Vec::new());
+    let failure: Mutex<Option<GlareError>> = Mutex::new(None);
+    recording.for_each_frame(&skip, |r, input| {
+        let print = print_of(&r);
+        let file = r.path.display().to_string();
+        let outcome = match input {
+            FrameInput::Skipped => cached(&r.name, &print).map(|m| Ok((m, true))),
+            FrameInput::Read(read) => Some((|| {
+                let m = match read {
+                    Err(e) => FrameMeasurement::unreadable(&r.name, &file, &e.to_string()),
+                    Ok(frame) => {
+                        let m = measure_frame(setup, &r.name, &file, &frame);
+                        if overlays {
+                            let png = super::overlay::overlay_png(setup, &frame, &m, 2)?;
+                            let path = out_dir.join("overlays").join(format!("{}.png", r.name));
+                            write_atomic(&path, &png)?;
+                        }
+                        m
+                    }
+                };
+                let doc = json!({ "input_fingerprint": print, "measurement": m });
+                let text = serde_json::to_string(&doc).unwrap_or_default();
+                write_atomic(&cache.join(format!("{}.json", r.name)), text.as_bytes())?;
+                Ok((m, false))
+            })()),
+        };
+        match outcome {
+            Some(Ok((m, reused))) => {
+                if let Ok(mut v) = results.lock() {
+                    v.push((r, m, reused));
                 }
             }
-            let m = match read_png_rgb16(path) {
-                Ok((w, h, data)) => {
-                    let m = measure_frame(setup, &name, &file, w, h, &data);
-                    if overlays {
-                        let png = super::overlay::overlay_png(setup, w, h, &data, &m, 2)?;
-                        write_atomic(&out_dir.join("overlays").join(format!("{name}.png")), &png)?;
-                    }
-                    m
+            Some(Err(e)) => {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert(e);
                 }
-                Err(e) => FrameMeasurement::unreadable(&name, &file, &e.to_string()),
-            };
-            let doc = json!({ "input_fingerprint": print, "measurement": m });
-            write_atomic(
-                &cached,
-                serde_json::to_string(&doc).unwrap_or_default().as_bytes(),
-            )?;
-            on_frame();
-            Ok((m, false))
-        })
-        .collect::<Result<_>>()?;
-    let reused = results.iter().filter(|r| r.1).count();
-    let frames: Vec<FrameMeasurement> = results.into_iter().map(|r| r.0).collect();
-    let mut files = vec![out_dir.join(CSV_FILE)];
-    write_atomic(&files[0], csv_table(setup, &frames).as_bytes())?;
-    // (A, φ) of the truth files beside rendered frames, for the plots
-    let truth: Vec<Option<(f64, f64)>> = inputs
+            }
+            // the cache went away between the skip test and now
+            None => {
+                if let Ok(mut f) = failure.lock() {
+                    f.get_or_insert(GlareError::invalid(
+                        "resume data",
+                        cache.join(format!("{}.json", r.name)).display(),
+                        "a cached measurement that stays while measuring (run with --fresh)",
+                    ));
+                }
+            }
+        }
+        on_frame();
+    });
+    if let Some(e) = failure.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let mut results = results.into_inner().unwrap_or_default();
+    results.sort_by_key(|(r, _, _)| (r.file_index, r.page));
+    let reused = results.iter().filter(|r| r.2).count();
+    // (A, φ) of the truth files beside rendered single-image frames, for the plots
+    let truth: Vec<Option<(f64, f64)>> = results
         .iter()
-        .map(|p| {
-            let text = std::fs::read_to_string(p.with_extension("truth.json")).ok()?;
-            let v: Value = serde_json::from_str(&text).ok()?;
-            Some((v["aspect"].as_f64()?, v["rotation_deg"].as_f64()?))
+        .map(|(r, _, _)| {
+            let path = r.path.with_extension("truth.json");
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+            (r.name == file_stem(&r.path))
+                .then(|| Some((v["aspect"].as_f64()?, v["rotation_deg"].as_f64()?)))
+                .flatten()
         })
         .collect();
+    let frames: Vec<FrameMeasurement> = results.into_iter().map(|r| r.1).collect();
+    let mut files = vec![out_dir.join(CSV_FILE)];
+    write_atomic(&files[0], csv_table(setup, &frames).as_bytes())?;
     for (name, fig) in figures(setup, &frames, &truth)
         .into_iter()
         .filter(|(_, f)| !f.series.is_empty())
@@ -216,6 +188,12 @@ pub fn measure_recording(
         files,
         elapsed_s: start.elapsed().as_secs_f64(),
     })
+}
+
+fn file_stem(p: &Path) -> String {
+    p.file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default()
 }
 
 fn lights(setup: &MeasureSetup) -> Vec<String> {

@@ -1,15 +1,21 @@
 //! The backlight channel: the shadowgraph of a collimated backlight (paper section 2.2) with
 //! the drop's p = 1 transmitted spot.
 //!
-//! - **Silhouette.** A collimated beam along +x casts the drop's orthographic shadow; the lens
-//!   images the focus plane x = 0, so the contour is the orthographic silhouette ellipse
-//!   ([`DropBody::silhouette`]; for a drop at 119 mm it differs from the pinhole silhouette by
-//!   (a/l)² ≈ 7e-5 of the radius). Its edge is the coherent image of an opaque edge
-//!   ([`coherent_edge`], the backlight's partial coherence σ ≈ 0.1 neglected), evaluated at the
-//!   signed distance to the ellipse on 6 × 6 samples per pixel near the edge.
+//! - **Silhouette.** The contour is the drop's silhouette seen from the pinhole
+//!   ([`DropBody::silhouette`], the conic of the tangent cone), the camera model of the ellipsoid
+//!   module's forward contour and inverse, so the truth contour, its axis and the rendered edge
+//!   agree. Its edge is the coherent image of an opaque edge ([`coherent_edge`], the
+//!   backlight's partial coherence σ ≈ 0.1 neglected), evaluated at the signed distance to the
+//!   conic on 6 × 6 samples per pixel near the edge.
+//! - **Substrate** (sessile drops): an opaque plate below the plane z = z_s blocks the
+//!   collimated backlight, so the focus plane is dark below z = z_s with the same coherent edge
+//!   (multiplied with the drop's). The plate's own faces and the drop's mirror image in it are
+//!   not rendered; the part of the ellipsoid below z_s that perspective lifts above the line
+//!   (≤ |z_s|·a/l, 0.2 px for the paper's rig) is left dark.
 //! - **p = 1 spot.** Rays of the backlight (propagation +x, spread uniformly over the source's
 //!   angular radius) are traced through the drop: refraction in, one chord, refraction out (Snell,
-//!   unpolarised Fresnel transmittances in and out, total internal reflection dropped). A ray
+//!   unpolarised Fresnel transmittances in and out, total internal reflection dropped; on a
+//!   sessile cap entry and exit must lie above the substrate). A ray
 //!   that passes through the lens pupil reaches the pixel where its line crosses the focus
 //!   plane. Entry points on a regular 8 × 8-per-pixel grid carry equal flux, splatted bilinearly:
 //!   the spot's irradiance relative to the background, its position and its aperture-cut edge.
@@ -17,7 +23,7 @@
 use super::body::DropBody;
 use super::optics::coherent_edge;
 use super::Raster;
-use crate::geometry::Vec3;
+use crate::geometry::{PinholeCamera, Vec3};
 use crate::go;
 use crate::units::rad_to_deg;
 use rayon::prelude::*;
@@ -51,15 +57,22 @@ pub struct TransmittedSpot {
 /// Renders the backlight's light transport (1 = clear background) into `plane` (row-major).
 pub fn render_backlight(
     body: &DropBody,
+    camera: &PinholeCamera,
     setup: &BacklightSetup,
     raster: &Raster,
     plane: &mut [f32],
 ) -> TransmittedSpot {
-    let s = body.silhouette();
+    let sil = body.silhouette(camera);
+    let substrate = body.substrate_z_mm();
     let mm_per_px = 1.0 / raster.px_per_mm;
     let band = 3.0 * mm_per_px;
     let width = raster.width as usize;
-    // silhouette (coherent edge) row by row
+    let edge = |d: f64| coherent_edge(d, setup.na, setup.lambda_mm);
+    // signed distances (mm, > 0 on the lit side) from the drop's and the substrate's edges
+    let dist = |y: f64, z: f64| {
+        let s = substrate.map_or(f64::INFINITY, |zs| z - zs);
+        (sil.signed_distance(y, z), s)
+    };
     plane
         .par_chunks_mut(width)
         .enumerate()
@@ -67,11 +80,11 @@ pub fn render_backlight(
             for (col, value) in line.iter_mut().enumerate() {
                 let (u, v) = raster.centre_uv(col, row);
                 let (y, z) = (u * mm_per_px, v * mm_per_px);
-                let d = signed_distance(&s, y, z);
-                *value = if d > band {
-                    1.0
-                } else if d < -band {
+                let (d, s) = dist(y, z);
+                *value = if d < -band || s < -band {
                     0.0
+                } else if d > band && s > band {
+                    1.0
                 } else {
                     let n = 6;
                     let mut sum = 0.0;
@@ -79,8 +92,9 @@ pub fn render_backlight(
                         for j in 0..n {
                             let dy = ((i as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
                             let dz = ((j as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
-                            let d = signed_distance(&s, y + dy, z + dz);
-                            sum += coherent_edge(d, setup.na, setup.lambda_mm);
+                            let (d, s) = dist(y + dy, z + dz);
+                            let sub = if s.is_finite() { edge(s) } else { 1.0 };
+                            sum += edge(d) * sub;
                         }
                     }
                     (sum / (n * n) as f64) as f32
@@ -88,20 +102,6 @@ pub fn render_backlight(
             }
         });
     splat_transmitted(body, setup, raster, plane)
-}
-
-/// Signed distance (mm, > 0 outside) from (y, z) to the ellipse `pᵀSp = 1`, to first order in
-/// the level set g = √(pᵀSp): exact for a circle, O(d²/R) otherwise.
-fn signed_distance(s: &nalgebra::Matrix2<f64>, y: f64, z: f64) -> f64 {
-    let p = nalgebra::Vector2::new(y, z);
-    let sp = s * p;
-    let g2 = p.dot(&sp);
-    if g2 <= 0.0 {
-        return -1.0 / s[(0, 0)].sqrt();
-    }
-    let g = g2.sqrt();
-    let grad = sp.norm() / g;
-    (g - 1.0) / grad
 }
 
 /// Refraction of unit `d` at unit normal `n` (pointing against d's side of incidence is not
@@ -138,10 +138,7 @@ fn splat_transmitted(
     plane: &mut [f32],
 ) -> TransmittedSpot {
     let mm_per_px = 1.0 / raster.px_per_mm;
-    let s = body.silhouette();
-    // bounding box of the silhouette (ellipse half-extents √(S⁻¹)_ii)
-    let inv = s.try_inverse().unwrap_or_else(nalgebra::Matrix2::identity);
-    let (hy, hz) = (inv[(0, 0)].sqrt(), inv[(1, 1)].sqrt());
+    let [y_lo, y_hi, z_lo, z_hi] = body.cross_extent_mm();
     let trace = |y: f64, z: f64, k: usize| -> Option<([f64; 2], f64)> {
         // incoming direction spread over the source disc: a 4 × 4 stratified pattern cycled
         // over the entry grid, symmetric in ±y and ±z (no bias of the spot's centre)
@@ -151,14 +148,20 @@ fn splat_transmitted(
         // square [-0.75, 0.75]² onto the disc along rays from the centre (radius ∝ max norm)
         let scale = setup.divergence_rad * sy.abs().max(sz.abs()) / 0.75 / r;
         let d = Vec3::new(1.0, sy * scale, sz * scale).normalize();
-        let origin = Vec3::new(0.0, y, z) - d * (10.0 * body.radius_mm);
+        let origin = Vec3::new(0.0, y, z) - d * (10.0 * body.radius_mm());
         let (t0, _) = body.intersect(&origin, &d)?;
         let entry = origin + d * t0;
+        if !body.on_drop(&entry) {
+            return None;
+        }
         let n_in = body.normal(&entry);
         let t_in = transmittance(setup.m, -d.dot(&n_in));
         let inside = refract(&d, &n_in, 1.0 / setup.m)?;
         let (_, t1) = body.intersect(&entry, &inside)?;
         let exit = entry + inside * t1;
+        if !body.on_drop(&exit) {
+            return None;
+        }
         let n_out = body.normal(&exit);
         let out = refract(&inside, &n_out, setup.m)?;
         let cos_out = out.dot(&n_out);
@@ -181,15 +184,15 @@ fn splat_transmitted(
     // coarse pass: which entry region sends light into the pupil
     let coarse = 1.0 * mm_per_px;
     let (ny, nz) = (
-        (2.0 * hy / coarse).ceil() as i64,
-        (2.0 * hz / coarse).ceil() as i64,
+        ((y_hi - y_lo) / coarse).ceil() as i64,
+        ((z_hi - z_lo) / coarse).ceil() as i64,
     );
     let hits: Vec<(f64, f64)> = (0..nz)
         .into_par_iter()
         .flat_map_iter(|j| {
-            let z = -hz + (j as f64 + 0.5) * coarse;
+            let z = z_lo + (j as f64 + 0.5) * coarse;
             (0..ny).filter_map(move |i| {
-                let y = -hy + (i as f64 + 0.5) * coarse;
+                let y = y_lo + (i as f64 + 0.5) * coarse;
                 trace(y, z, (i as usize % 4) + 4 * (j as usize % 4)).map(|_| (y, z))
             })
         })
@@ -205,8 +208,8 @@ fn splat_transmitted(
         (f64::MAX, f64::MIN, f64::MAX, f64::MIN),
         |(a, b, c, d), &(y, z)| (a.min(y), b.max(y), c.min(z), d.max(z)),
     );
-    let (y0, y1) = ((y0 - margin).max(-hy), (y1 + margin).min(hy));
-    let (z0, z1) = ((z0 - margin).max(-hz), (z1 + margin).min(hz));
+    let (y0, y1) = ((y0 - margin).max(y_lo), (y1 + margin).min(y_hi));
+    let (z0, z1) = ((z0 - margin).max(z_lo), (z1 + margin).min(z_hi));
     // fine pass: 8 × 8 rays per pixel of entry area, each carrying 1/64 of a background pixel
     let fine = mm_per_px / 8.0;
     let weight = 1.0 / 64.0;

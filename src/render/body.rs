@@ -1,165 +1,162 @@
-//! The drop as a quadric for the renderer's ray optics: a sphere or an ellipsoid about the rig
-//! origin, `xᵀQx = 1` (x in mm). The ellipsoid follows the ellipsoid module's convention
-//! (paper Eq. 14–16): half-axes f2 = radius (horizontal), f3 = radius (vertical), f1 = A·radius
-//! horizontal, rotated by φ about the vertical so that φ = 0 points f1 at the camera (+x) and
-//! φ = 90° along +y.
+//! The drop as the renderer's ray optics sees it: the ellipsoid module's [`EllipsoidDrop`]
+//! (paper Eqs. 14–16; a sessile cap is the ellipsoid cut by the substrate plane) with the
+//! quadric `(x − f0)ᵀQ(x − f0) = 1`, Q = P⁻¹ (P = Σ f_i f_iᵀ), for normals, normal curvatures,
+//! ray intersections and the silhouette seen from the pinhole.
 
-use crate::geometry::Vec3;
-use crate::units::deg_to_rad;
-use nalgebra::{Matrix2, Matrix3};
+use crate::ellipsoid::EllipsoidDrop;
+use crate::error::{GlareError, Result};
+use crate::geometry::{PinholeCamera, Vec3};
+use nalgebra::Matrix3;
 
-/// The drop's surface.
-#[derive(Debug, Clone, PartialEq)]
+/// The drop's surface for ray tracing.
+#[derive(Debug, Clone)]
 pub struct DropBody {
+    pub drop: EllipsoidDrop,
     q: Matrix3<f64>,
-    q_inv: Matrix3<f64>,
-    /// Drop radius |f2|, mm.
-    pub radius_mm: f64,
-    pub aspect: f64,
-    pub rotation_deg: f64,
+    centre: Vec3,
 }
 
 impl DropBody {
-    /// An ellipsoid of aspect A ≥ 1 (A = 1: the sphere) and rotation φ.
-    pub fn new(radius_mm: f64, aspect: f64, rotation_deg: f64) -> Self {
-        let (s, c) = deg_to_rad(rotation_deg).sin_cos();
-        let f1 = Vec3::new(c, s, 0.0);
-        let f2 = Vec3::new(-s, c, 0.0);
-        let f3 = Vec3::z();
-        let r = radius_mm;
-        let a1 = aspect * r;
-        let q =
-            f1 * f1.transpose() / (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) / (r * r);
-        let q_inv =
-            f1 * f1.transpose() * (a1 * a1) + (f2 * f2.transpose() + f3 * f3.transpose()) * (r * r);
-        DropBody {
-            q,
-            q_inv,
-            radius_mm,
-            aspect,
-            rotation_deg,
-        }
+    pub fn new(drop: EllipsoidDrop) -> Result<Self> {
+        let q = drop.body().shape_matrix().try_inverse().ok_or_else(|| {
+            GlareError::invalid(
+                "drop shape",
+                "degenerate",
+                "an ellipsoid with three axes > 0",
+            )
+        })?;
+        let centre = drop.body().center();
+        Ok(DropBody { drop, q, centre })
+    }
+
+    /// Drop radius |f2|, mm.
+    pub fn radius_mm(&self) -> f64 {
+        self.drop.radius_mm()
+    }
+
+    /// Height of the substrate plane of a sessile drop, mm.
+    pub fn substrate_z_mm(&self) -> Option<f64> {
+        self.drop.substrate().map(|s| s.z_mm)
     }
 
     /// Outward unit normal at a surface point.
     pub fn normal(&self, x: &Vec3) -> Vec3 {
-        (self.q * x).normalize()
+        (self.q * (x - self.centre)).normalize()
     }
 
-    /// The surface point whose outward normal is `n` (unit).
-    pub fn point_with_normal(&self, n: &Vec3) -> Vec3 {
-        let v = self.q_inv * n;
-        v / n.dot(&v).sqrt()
-    }
-
-    /// Ray parameters (t_near, t_far) where `origin + t·dir` meets the surface, if it does.
-    pub fn intersect(&self, origin: &Vec3, dir: &Vec3) -> Option<(f64, f64)> {
-        let qd = self.q * dir;
-        let a = dir.dot(&qd);
-        let b = 2.0 * origin.dot(&qd);
-        let c = origin.dot(&(self.q * origin)) - 1.0;
-        let disc = b * b - 4.0 * a * c;
-        if disc <= 0.0 {
-            return None;
-        }
-        let sq = disc.sqrt();
-        // numerically stable roots
-        let qq = -0.5 * (b + sq.copysign(b));
-        let (t1, t2) = (qq / a, c / qq);
-        Some((t1.min(t2), t1.max(t2)))
-    }
-
-    /// Gaussian curvature at a surface point: K = det Q / (xᵀQ²x)², 1/mm².
-    pub fn gaussian_curvature(&self, x: &Vec3) -> f64 {
-        let qx = self.q * x;
-        self.q.determinant() / qx.norm_squared().powi(2)
-    }
-
-    /// Normal curvature along the unit tangent `t` at surface point `x`: tᵀQt / |Qx|, 1/mm.
+    /// Normal curvature along the unit tangent `t` at surface point `x`: tᵀQt / |Q(x − f0)|, 1/mm.
     pub fn normal_curvature(&self, x: &Vec3, t: &Vec3) -> f64 {
-        t.dot(&(self.q * t)) / (self.q * x).norm()
+        t.dot(&(self.q * t)) / (self.q * (x - self.centre)).norm()
     }
 
-    /// The orthographic silhouette along x (what a collimated backlight along +x casts onto the
-    /// focus plane x = 0): the ellipse `(y, z)ᵀ S (y, z) = 1`, S the Schur complement of Q.
-    pub fn silhouette(&self) -> Matrix2<f64> {
-        let q = &self.q;
-        let qxx = q[(0, 0)];
-        let r = nalgebra::Vector2::new(q[(1, 0)], q[(2, 0)]);
-        Matrix2::new(q[(1, 1)], q[(1, 2)], q[(2, 1)], q[(2, 2)]) - r * r.transpose() / qxx
+    /// Ray parameters (t_near, t_far) where `origin + t·dir` meets the ellipsoid.
+    pub fn intersect(&self, origin: &Vec3, dir: &Vec3) -> Option<(f64, f64)> {
+        self.drop.body().ray_intersections(origin, dir)
     }
 
-    /// Stand-in for the ellipsoid module's reflection solver (paper Eqs. 18–20), until it lands
-    /// on main: the surface point that reflects light propagating along `propagation` into the
-    /// pinhole at `pinhole` (mm). Fixed-point iteration n ← (s + o)/|s + o| with o the unit
-    /// vector to the pinhole from the current point: a contraction of ratio ~radius/distance.
-    pub fn reflection_point_stand_in(&self, propagation: &Vec3, pinhole: &Vec3) -> Option<Vec3> {
-        let s = -propagation;
-        let mut n = (s + Vec3::x()).try_normalize(1e-12)?;
-        let mut x = self.point_with_normal(&n);
-        for _ in 0..100 {
-            let o = (pinhole - x).normalize();
-            let n_new = (s + o).try_normalize(1e-12)?;
-            let x_new = self.point_with_normal(&n_new);
-            let moved = (x_new - x).norm();
-            n = n_new;
-            x = x_new;
-            if moved < 1e-13 * self.radius_mm {
-                break;
-            }
+    /// Whether a surface point belongs to the drop (above the substrate of a sessile cap).
+    pub fn on_drop(&self, x: &Vec3) -> bool {
+        self.drop.on_drop(x)
+    }
+
+    /// Extent of the drop across the backlight (y, z), mm: (y_min, y_max, z_min, z_max).
+    pub fn cross_extent_mm(&self) -> [f64; 4] {
+        let b = self.drop.body();
+        let z_min = self.substrate_z_mm().unwrap_or(-b.support(&-Vec3::z()));
+        [
+            -b.support(&-Vec3::y()),
+            b.support(&Vec3::y()),
+            z_min,
+            b.support(&Vec3::z()),
+        ]
+    }
+
+    /// The ellipsoid's silhouette seen from the pinhole, as a conic of the focus plane.
+    pub fn silhouette(&self, camera: &PinholeCamera) -> Silhouette {
+        // tangent cone from E: (dᵀQE)² = (dᵀQd)(EᵀQE − 1) for ray directions d
+        let e = camera.pinhole_mm() - self.centre;
+        let qe = self.q * e;
+        let m = qe * qe.transpose() - self.q * (e.dot(&qe) - 1.0);
+        Silhouette {
+            m,
+            pinhole: camera.pinhole_mm(),
         }
-        let o = (pinhole - x).normalize();
-        (n.dot(&s) > 0.0 && n.dot(&o) > 0.0).then_some(x)
+    }
+}
+
+/// The pinhole silhouette of the ellipsoid: a focus-plane point (0, y, z) is in the shadow when
+/// the ray from the pinhole through it meets the ellipsoid, `c(y, z) = dᵀMd > 0`, d the ray.
+#[derive(Debug, Clone, Copy)]
+pub struct Silhouette {
+    m: Matrix3<f64>,
+    pinhole: Vec3,
+}
+
+impl Silhouette {
+    /// Signed distance (mm, > 0 outside) of focus-plane point (y, z) from the silhouette, to
+    /// first order in c: −c/|∇c| (O(d²/R) off the edge).
+    pub fn signed_distance(&self, y: f64, z: f64) -> f64 {
+        let d = Vec3::new(-self.pinhole.x, y - self.pinhole.y, z - self.pinhole.z);
+        let md = self.m * d;
+        let c = d.dot(&md);
+        let grad = 2.0 * md.y.hypot(md.z);
+        if grad <= 0.0 {
+            return if c > 0.0 {
+                -f64::INFINITY
+            } else {
+                f64::INFINITY
+            };
+        }
+        -c / grad
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ellipsoid::{EllipsoidRig, EllipsoidShape, ForwardOptions};
 
     #[test]
-    fn sphere_identities() {
-        let b = DropBody::new(1.0, 1.0, 30.0);
-        let x = Vec3::new(0.6, 0.0, 0.8);
-        assert!((b.gaussian_curvature(&x) - 1.0).abs() < 1e-12);
-        assert!((b.normal_curvature(&x, &Vec3::y()) - 1.0).abs() < 1e-12);
-        let s = b.silhouette();
-        assert!((s - Matrix2::identity()).norm() < 1e-12);
-        let (t0, t1) = b.intersect(&Vec3::new(-5.0, 0.6, 0.0), &Vec3::x()).unwrap();
-        assert!((t0 - 4.2).abs() < 1e-12 && (t1 - 5.8).abs() < 1e-12);
-        assert!(b
-            .intersect(&Vec3::new(-5.0, 1.01, 0.0), &Vec3::x())
-            .is_none());
+    fn silhouette_edge_is_the_ellipsoid_modules_contour() {
+        let scene = crate::ellipsoid::paper_encoding_scene();
+        let rig = EllipsoidRig::from_scene(&scene).unwrap();
+        for (a, phi) in [(1.0, 0.0), (1.3, 40.0), (1.6, 100.0)] {
+            let shape = EllipsoidShape::new(a, phi);
+            let body = DropBody::new(rig.drop(shape).unwrap()).unwrap();
+            let sil = body.silhouette(&rig.camera);
+            let fw = rig
+                .forward(
+                    shape,
+                    &ForwardOptions {
+                        contour_points: 64,
+                        check_uniqueness: false,
+                    },
+                )
+                .unwrap();
+            let ppm = rig.camera.pixels_per_mm();
+            for p in &fw.contour_px {
+                let d = sil.signed_distance(p[0] / ppm, p[1] / ppm);
+                assert!(d.abs() * ppm < 1e-6, "A {a} φ {phi}: {d} mm at {p:?}");
+            }
+            // inside at the centre, outside far away
+            assert!(sil.signed_distance(0.0, 0.0) < 0.0);
+            assert!(sil.signed_distance(3.0, 0.0) > 0.0);
+        }
     }
 
     #[test]
-    fn ellipsoid_curvature_and_silhouette() {
-        // A = 1.5, φ = 0: f1 along x (toward the camera); silhouette is the circle of radius 1
-        let b = DropBody::new(1.0, 1.5, 0.0);
-        assert!((b.silhouette() - Matrix2::identity()).norm() < 1e-12);
-        // tip of f1: principal radii b²/a = 1/1.5 in both directions: K = 1.5²·… = (a/b²)² = 2.25
-        let tip = Vec3::new(1.5, 0.0, 0.0);
-        assert!((b.gaussian_curvature(&tip) - 2.25).abs() < 1e-12);
-        assert!((b.normal_curvature(&tip, &Vec3::y()) - 1.5).abs() < 1e-12);
-        // φ = 90°: f1 along y, silhouette half-widths 1.5 (u) and 1 (v)
-        let b = DropBody::new(1.0, 1.5, 90.0);
-        let s = b.silhouette();
-        assert!((s[(0, 0)] - 1.0 / 2.25).abs() < 1e-12 && (s[(1, 1)] - 1.0).abs() < 1e-12);
-        assert!(s[(0, 1)].abs() < 1e-12);
-    }
-
-    #[test]
-    fn reflection_stand_in_obeys_the_law() {
-        let b = DropBody::new(1.0, 1.3, 40.0);
-        let light =
-            crate::geometry::LightPosition::new(95.0, 45.0, crate::geometry::Side::Left).unwrap();
-        let d = light.propagation();
-        let pinhole = Vec3::new(119.2, 0.0, 0.0);
-        let x = b.reflection_point_stand_in(&d, &pinhole).unwrap();
-        let n = b.normal(&x);
-        let o = (pinhole - x).normalize();
-        let reflected = d - n * (2.0 * d.dot(&n));
-        assert!((reflected - o).norm() < 1e-10);
-        assert!((x.dot(&(b.q * x)) - 1.0).abs() < 1e-12);
+    fn curvature_of_the_sphere_and_the_tip() {
+        let scene = crate::ellipsoid::paper_encoding_scene();
+        let rig = EllipsoidRig::from_scene(&scene).unwrap();
+        let body = DropBody::new(rig.drop(EllipsoidShape::new(1.5, 0.0)).unwrap()).unwrap();
+        let r = body.radius_mm();
+        // tip of f1 (along x): normal radius b²/a = r/1.5 in every direction
+        let tip = Vec3::new(1.5 * r, 0.0, 0.0);
+        assert!((body.normal_curvature(&tip, &Vec3::y()) * r - 1.5).abs() < 1e-12);
+        assert!((body.normal(&tip) - Vec3::x()).norm() < 1e-12);
+        let (t0, t1) = body
+            .intersect(&Vec3::new(-5.0, 0.0, 0.0), &Vec3::x())
+            .unwrap();
+        assert!((t0 - (5.0 - 1.5 * r)).abs() < 1e-12 && (t1 - (5.0 + 1.5 * r)).abs() < 1e-12);
     }
 }

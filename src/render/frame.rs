@@ -2,6 +2,7 @@
 
 use super::backlight::{render_backlight, BacklightSetup};
 use super::body::DropBody;
+use super::colour::scene_transfer_matrix;
 use super::lateral::{
     ellipsoid_spot, reflection_image, sphere_line, sphere_point_px, LateralLight, LensGeometry,
     IMAGE_TOLERANCE,
@@ -11,12 +12,16 @@ use super::optics::{CrossProfile, LineSpread};
 use super::schedule::FrameParams;
 use super::truth::{FrameTruth, TruthContour, TruthGlarePoint};
 use super::Raster;
+use crate::ellipsoid::{EllipsoidRig, EllipsoidShape, ForwardOptions};
 use crate::error::{require_in_range, GlareError, Result};
 use crate::geometry::PinholeCamera;
+use crate::geometry::SphericalCap;
 use crate::glare::GlareImage;
-use crate::go::{self, GoOptions};
+use crate::go::GoOptions;
+use crate::imaging::Frame;
+use crate::rig;
 use crate::scene::{Media, Scene};
-use crate::spectrum::{integrate_product, SpectralCurve};
+use crate::spectrum::TransferMatrix;
 use crate::units::{deg_to_rad, rad_to_deg, size_parameter};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -76,95 +81,29 @@ impl RenderSettings {
     }
 }
 
-/// The lights → channels mixing: names, normalised transfer matrix, relative gains (the raw
-/// matrix is kept in `json`).
+/// The renderer's mixing: the scene's transfer matrix (column-normalised T̂) and each light's
+/// channel efficiency relative to the backlight's, `g_i = max_k t_ki / max_k t_kb`.
 #[derive(Debug, Clone)]
 struct Mixing {
-    lights: Vec<String>,
-    channels: Vec<String>,
-    normalized: Vec<Vec<f64>>,
-    /// max_k t_ki / max_k t_kb per light (b = the backlight, the last light).
+    matrix: TransferMatrix,
     gain: Vec<f64>,
-    json: Value,
 }
 
 impl Mixing {
-    fn from_raw(
-        lights: Vec<String>,
-        channels: Vec<String>,
-        raw: Vec<Vec<f64>>,
-        source: Value,
-    ) -> Result<Self> {
-        let n = lights.len();
-        let col_max: Vec<f64> = (0..n)
-            .map(|i| raw.iter().map(|row| row[i]).fold(0.0f64, f64::max))
-            .collect();
-        if let Some(i) = col_max.iter().position(|&m| m.is_nan() || m <= 0.0) {
-            return Err(GlareError::invalid(
-                format!("transfer matrix column {}", lights[i]),
-                col_max[i],
-                "a light that some camera channel sees (> 0)",
-            ));
-        }
-        let normalized: Vec<Vec<f64>> = raw
-            .iter()
-            .map(|row| row.iter().zip(&col_max).map(|(t, m)| t / m).collect())
-            .collect();
-        let gain = col_max.iter().map(|m| m / col_max[n - 1]).collect();
-        let json = json!({
-            "format": "glare-transfer-matrix",
-            "version": 1,
-            "lights": lights,
-            "channels": channels,
-            "transfer": raw,
-            "transfer_normalized": normalized,
-            "column_max": col_max,
-            "source": source,
-        });
-        Ok(Mixing {
-            lights,
-            channels,
-            normalized,
-            gain,
-            json,
-        })
-    }
-
-    /// Stand-in for the colour module's ASC matrix until it lands on main: each light's Ohno
-    /// LED model (scene peak and FWHM, unit power) through Gaussian R/G/B channel curves
-    /// (peaks 610/535/465 nm, FWHM 90/90/70 nm). Replaced by the colour module's camera curves.
-    fn asc_stand_in(scene: &Scene) -> Result<Self> {
-        let channels = [("R", 610.0, 90.0), ("G", 535.0, 90.0), ("B", 465.0, 70.0)];
-        let mut lights: Vec<(String, SpectralCurve)> = Vec::new();
-        for l in scene.lights.iter().chain([&scene.backlight]) {
-            let spd = SpectralCurve::led_ohno(l.peak_nm, l.fwhm_nm)?;
-            let spd = spd.scaled(1.0 / spd.integral())?;
-            lights.push((l.name.clone(), spd));
-        }
-        let mut raw = Vec::new();
-        for &(_, peak, fwhm) in &channels {
-            let s = SpectralCurve::gaussian(peak, fwhm)?;
-            raw.push(
-                lights
-                    .iter()
-                    .map(|(_, spd)| integrate_product(&[spd, &s]).unwrap_or(0.0))
-                    .collect(),
-            );
-        }
-        Self::from_raw(
-            lights.into_iter().map(|(n, _)| n).collect(),
-            channels.iter().map(|c| c.0.to_string()).collect(),
-            raw,
-            json!("stand-in: Ohno LED models through Gaussian R/G/B curves (610/535/465 nm)"),
-        )
+    fn of_scene(scene: &Scene) -> Result<Self> {
+        let matrix = scene_transfer_matrix(scene)?;
+        let max = matrix.column_max();
+        let back = max[max.len() - 1];
+        let gain = max.iter().map(|m| m / back).collect();
+        Ok(Mixing { matrix, gain })
     }
 }
 
-/// The transfer matrix (matrix-file JSON) the renderer mixes `scene`'s lights with, and the
-/// default of `glare measure`.
-pub fn scene_transfer_matrix(scene: &Scene) -> Result<Value> {
-    Ok(Mixing::asc_stand_in(scene)?.json)
-}
+/// Forward-model options of the truth: a dense contour, reflection points checked for uniqueness.
+const FORWARD: ForwardOptions = ForwardOptions {
+    contour_points: 720,
+    check_uniqueness: true,
+};
 
 /// Per-light optical constants, resolved once for a scene.
 #[derive(Debug, Clone)]
@@ -182,6 +121,8 @@ pub struct Renderer {
     scene: Scene,
     settings: RenderSettings,
     camera: PinholeCamera,
+    /// The ellipsoid module's rig of the scene (radius and lights set per frame).
+    rig: EllipsoidRig,
     raster: Raster,
     mixing: Mixing,
     lateral: Vec<LightOptics>,
@@ -194,10 +135,8 @@ pub struct Renderer {
 /// One rendered frame.
 #[derive(Debug, Clone)]
 pub struct RenderedFrame {
-    pub width: u32,
-    pub height: u32,
-    /// Interleaved R, G, B stored counts (16-bit).
-    pub rgb: Vec<u16>,
+    /// The recorded frame: interleaved R, G, B, 16-bit counts.
+    pub frame: Frame,
     /// Light transport per light (the matrix's light order: lateral lights, then the backlight),
     /// irradiance relative to the clear backlight, per pixel.
     pub transport: Vec<Vec<f32>>,
@@ -218,13 +157,6 @@ impl Renderer {
     pub fn new(scene: &Scene, settings: &RenderSettings) -> Result<Self> {
         scene.validate()?;
         settings.validate()?;
-        if let Some(gamma) = scene.droplet.contact_angle_deg {
-            return Err(GlareError::invalid(
-                "droplet.contact_angle_deg",
-                gamma,
-                "no contact angle: the renderer draws free drops (the paper's Figs. 7–17);                  sessile caps are not rendered yet",
-            ));
-        }
         let camera = scene.camera.pinhole()?;
         let [width, height] = scene.camera.frame_px;
         let raster = Raster {
@@ -258,8 +190,9 @@ impl Renderer {
             scene: scene.clone(),
             settings: settings.clone(),
             camera,
+            rig: EllipsoidRig::from_scene(scene)?,
             raster,
-            mixing: Mixing::asc_stand_in(scene)?,
+            mixing: Mixing::of_scene(scene)?,
             lateral,
             backlight,
             half_aperture_rad,
@@ -273,14 +206,14 @@ impl Renderer {
         self.raster
     }
 
-    /// The transfer matrix used (colour-module matrix-file format).
-    pub fn transfer_matrix_json(&self) -> &Value {
-        &self.mixing.json
+    /// The transfer matrix the lights are mixed with (the scene's ASC matrix).
+    pub fn transfer_matrix(&self) -> &TransferMatrix {
+        &self.mixing.matrix
     }
 
     /// Light names in the matrix's order (lateral lights, then the backlight).
     pub fn light_names(&self) -> &[String] {
-        &self.mixing.lights
+        self.mixing.matrix.lights()
     }
 
     fn irradiance_of(&self, name: &str) -> f64 {
@@ -336,7 +269,21 @@ impl Renderer {
             ));
         }
         let radius = 0.5 * params.diameter_mm;
-        let body = DropBody::new(radius, params.aspect, params.rotation_deg);
+        // the geometry of the ellipsoid module: the drop, its p = 0 and p = 1 points, the contour
+        let mut rig = self.rig.clone();
+        rig.radius_mm = radius;
+        for (l, (_, position)) in rig.lights.iter_mut().zip(&params.lights) {
+            l.position = *position;
+        }
+        let shape = EllipsoidShape::new(params.aspect, params.rotation_deg);
+        let forward = rig.forward(shape, &FORWARD)?;
+        let body = DropBody::new(rig.drop(shape)?)?;
+        let cap = self
+            .scene
+            .droplet
+            .contact_angle_deg
+            .map(SphericalCap::new)
+            .transpose()?;
         let raster = self.raster;
         let npx = raster.width as usize * raster.height as usize;
         let radius_px = radius * raster.px_per_mm;
@@ -344,7 +291,8 @@ impl Renderer {
             camera: self.camera,
             half_aperture_rad: self.half_aperture_rad,
         };
-        let sphere = params.aspect == 1.0;
+        // the full Mie image along the trace for a free sphere; the p = 0 spot otherwise
+        let sphere = params.aspect == 1.0 && cap.is_none();
         let mut transport: Vec<Vec<f32>> = Vec::with_capacity(self.lateral.len() + 1);
         let mut points: Vec<TruthGlarePoint> = Vec::new();
         let mut lights_json = Vec::new();
@@ -391,19 +339,17 @@ impl Renderer {
                 line.profile
                     .render(cross, &raster, self.settings.supersampling, &mut buffer);
                 power = line.profile.power_mm2();
-                for g in go::glare_points(optics.m, rad_to_deg(theta), &go_options)? {
-                    if !g.visible {
-                        continue;
-                    }
-                    if let Some(px) = sphere_point_px(radius, &plane, &self.camera, g.w) {
+                let rig_points = rig::glare_points(optics.m, position, cap.as_ref(), &go_options)?;
+                for g in rig_points.glare_points.iter().filter(|g| g.go.visible) {
+                    if let Some(px) = sphere_point_px(radius, g, &self.camera) {
                         points.push(TruthGlarePoint {
                             light: name.clone(),
-                            p: g.p,
+                            p: g.go.p,
                             sensor_px: px,
                             image_px: raster.image_xy(px),
                             delta_px: px[0],
-                            relative_intensity: g.relative_intensity,
-                            source: "geometrical optics (w of paper Eq. 3) at the light's \
+                            relative_intensity: g.go.relative_intensity,
+                            source: "rig module: GO glare point (w of paper Eq. 3) at the light's \
                                      scattering angle, exit point projected by the pinhole"
                                 .into(),
                         });
@@ -412,8 +358,10 @@ impl Renderer {
             } else {
                 let image =
                     self.cached_image(key, || reflection_image(&light, &lens, radius_px))?;
-                power = match ellipsoid_spot(&body, &light, &lens, &image)? {
-                    Some(spot) => {
+                let point = forward.glare_points.iter().find(|g| &g.light == name);
+                power = match point {
+                    Some(point) => {
+                        let spot = ellipsoid_spot(&body, point, &light, &lens, &image)?;
                         spot.profile.render(
                             cross,
                             &raster,
@@ -427,8 +375,8 @@ impl Renderer {
                             image_px: raster.image_xy(spot.sensor_px),
                             delta_px: spot.sensor_px[0],
                             relative_intensity: Some(1.0),
-                            source: "reflection point on the ellipsoid (paper Eqs. 18–20), \
-                                     projected by the pinhole (Eqs. 21–22)"
+                            source: "ellipsoid module's forward model: reflection point \
+                                     (paper Eqs. 18–20) projected by the pinhole (Eqs. 21–22)"
                                 .into(),
                         });
                         spot.power_mm2
@@ -461,7 +409,7 @@ impl Renderer {
             pupil_radius_mm: self.camera.distance_mm * self.half_aperture_rad.tan(),
             divergence_rad: deg_to_rad(self.settings.backlight_divergence_deg),
         };
-        let spot = render_backlight(&body, &setup, &raster, &mut back);
+        let spot = render_backlight(&body, &self.camera, &setup, &raster, &mut back);
         if let Some(c) = spot.centre_px {
             points.push(TruthGlarePoint {
                 light: self.backlight.name.clone(),
@@ -486,28 +434,17 @@ impl Renderer {
         // colour and sensor
         let (rgb, clipped) = self.expose(&transport, index);
 
-        // truth: contour and Δ
-        let s = body.silhouette();
-        let inv = s.try_inverse().unwrap_or_else(nalgebra::Matrix2::identity);
-        let px = raster.px_per_mm;
-        let contour_px: Vec<[f64; 2]> = (0..360)
-            .map(|k| {
-                let t = deg_to_rad(k as f64);
-                // the ellipse pᵀSp = 1 as p = L·(cos t, sin t) with L Lᵀ = S⁻¹
-                let l = inv
-                    .cholesky()
-                    .map(|c| c.l())
-                    .unwrap_or_else(nalgebra::Matrix2::identity);
-                let p = l * nalgebra::Vector2::new(t.cos(), t.sin());
-                [p.x * px, p.y * px]
-            })
-            .collect();
+        // truth: the pinhole contour of the ellipsoid module and its axis (Δ = u − u_axis)
+        let c = &forward.contour;
         let contour = TruthContour {
-            axis_u_px: 0.0,
-            centre_v_px: 0.0,
-            width_px: 2.0 * inv[(0, 0)].sqrt() * px,
-            height_px: 2.0 * inv[(1, 1)].sqrt() * px,
+            axis_u_px: c.axis_u_px,
+            centre_v_px: c.centre_v_px,
+            width_px: c.width_px,
+            height_px: c.height_px,
+            substrate_v_px: body.substrate_z_mm().map(|z| z * raster.px_per_mm),
         };
+        let contour_px = forward.contour_px.clone();
+        let px = raster.px_per_mm;
         let mut delta_px = BTreeMap::new();
         for p in &points {
             let main = (p.p == 0 && p.light != self.backlight.name)
@@ -531,7 +468,7 @@ impl Renderer {
             contour,
             delta_px,
             lights: Value::Array(lights_json),
-            transfer_matrix: self.mixing.json.clone(),
+            transfer_matrix: self.mixing.matrix.to_json(),
             noise_seed: frame_seed,
             camera: json!({
                 "sensor": self.settings.sensor,
@@ -550,7 +487,7 @@ impl Renderer {
                     "sphere: Mie glare-point image (paper Eq. 4) along the trace, full orders"
                 } else {
                     "ellipsoid: Debye p = 0 reflection image of the drop-radius sphere, \
-                     stretched by R_n/a, GO power R_F·R1R2/4 (reflection point: renderer stand-in)"
+                     stretched by R_n/a, GO power R_F·R1R2/4 (reflection point: ellipsoid module forward model)"
                 },
                 "image_tolerance": IMAGE_TOLERANCE,
                 "mie_terms": "tail < 1e-10 of the rms amplitude",
@@ -563,9 +500,7 @@ impl Renderer {
             elapsed_s: start.elapsed().as_secs_f64(),
         };
         Ok(RenderedFrame {
-            width: raster.width,
-            height: raster.height,
-            rgb,
+            frame: Frame::new(raster.width, raster.height, 3, 16, rgb)?,
             transport,
             truth,
         })
@@ -579,13 +514,14 @@ impl Renderer {
     /// and the number of saturated pixels per channel.
     fn expose(&self, transport: &[Vec<f32>], index: usize) -> (Vec<u16>, Vec<usize>) {
         let sensor = self.settings.sensor;
-        let channels = self.mixing.channels.len();
+        let channels = self.mixing.matrix.channels().len();
         let width = self.raster.width as usize;
         let scale = sensor.full_well_e * self.settings.backlight_level;
         // electrons per unit transport of light i in channel k
         let coeff: Vec<Vec<f64>> = self
             .mixing
-            .normalized
+            .matrix
+            .normalized()
             .iter()
             .map(|row| {
                 row.iter()

@@ -251,14 +251,16 @@ pub fn sphere_profile(
     }
 }
 
-/// Sensor position (u, v) px of the GO glare point at w on a sphere (the exit point's chief ray).
+/// Sensor position (u, v) px of a glare point of the rig module ([`crate::rig::glare_points`]):
+/// the pinhole projection of its exit point (the last point of its ray path, drop radii) on a
+/// sphere of `radius_mm` (the chief ray of the spot; see the module doc).
 pub fn sphere_point_px(
     radius_mm: f64,
-    plane: &ScatteringPlane,
+    point: &crate::rig::RigGlarePoint,
     camera: &PinholeCamera,
-    w: f64,
 ) -> Option<[f64; 2]> {
-    camera.project_px(&(plane.exit_point(w) * radius_mm))
+    let exit = point.path.last()?;
+    camera.project_px(&(Vec3::new(exit[0], exit[1], exit[2]) * radius_mm))
 }
 
 /// The p = 0 spot of one light on an ellipsoid.
@@ -275,16 +277,6 @@ pub struct EllipsoidSpot {
     /// Power relative to the backlight (mm², E_b·mm² units).
     pub power_mm2: f64,
     pub reflectance: f64,
-}
-
-/// The reflection point of `light` on `body`: the ellipsoid module's solver once it is on main;
-/// until then the renderer's own fixed-point stand-in ([`DropBody::reflection_point_stand_in`]).
-pub fn reflection_point(
-    body: &DropBody,
-    light: &LightPosition,
-    camera: &PinholeCamera,
-) -> Option<Vec3> {
-    body.reflection_point_stand_in(&light.propagation(), &camera.pinhole_mm())
 }
 
 /// The image of the external reflection of the equivalent sphere, reusable across shapes.
@@ -313,27 +305,24 @@ pub fn reflection_image(
     glare_image(&setup, &source)
 }
 
-/// The p = 0 spot of `light` on an ellipsoid, from the equivalent sphere's reflection `image`.
+/// The p = 0 spot of `light` at the reflection point `point` that the ellipsoid module's forward
+/// model found on `body` (paper Eqs. 18–22), from the equivalent sphere's reflection `image`.
 pub fn ellipsoid_spot(
     body: &DropBody,
+    point: &crate::ellipsoid::GlarePoint,
     light: &LateralLight,
     lens: &LensGeometry,
     image: &GlareImage,
-) -> Result<Option<EllipsoidSpot>> {
+) -> Result<EllipsoidSpot> {
     let plane = light.position.scattering_plane()?;
-    let Some(x) = reflection_point(body, &light.position, &lens.camera) else {
-        return Ok(None);
-    };
-    let Some(sensor_px) = lens.camera.project_px(&x) else {
-        return Ok(None);
-    };
+    let [px, py, pz] = point.surface_point;
+    let x = Vec3::new(px, py, pz);
+    let sensor_px = point.sensor_px;
     let n = body.normal(&x);
-    let s = light.position.toward_light();
-    let cos_i = n.dot(&s).clamp(-1.0, 1.0);
-    let incidence_deg = rad_to_deg(cos_i.acos());
+    let incidence_deg = point.incidence_deg;
     let fresnel = go::fresnel(light.m, (90.0 - incidence_deg).max(1e-9))?;
     let reflectance = 0.5 * (fresnel.reflectance_par + fresnel.reflectance_perp);
-    let radii_product = 1.0 / body.gaussian_curvature(&x);
+    let radii_product = point.principal_radii_mm[0] * point.principal_radii_mm[1];
     let beta = lens.half_aperture_rad;
     let power =
         light.irradiance * std::f64::consts::PI * beta * beta * reflectance * radii_product / 4.0;
@@ -343,7 +332,7 @@ pub fn ellipsoid_spot(
     let perp = n.cross(&along);
     let r_along = 1.0 / body.normal_curvature(&x, &along);
     let r_perp = 1.0 / body.normal_curvature(&x, &perp);
-    let a = body.radius_mm;
+    let a = body.radius_mm();
     let l = lens.camera.distance_mm;
     let persp = l / (l - x.x);
     let theta = plane.scattering_angle_rad();
@@ -379,7 +368,7 @@ pub fn ellipsoid_spot(
         density_mm,
         half_width_mm: vec![h; image.w().len()],
     };
-    Ok(Some(EllipsoidSpot {
+    Ok(EllipsoidSpot {
         profile,
         sensor_px,
         surface_mm: x,
@@ -387,5 +376,5 @@ pub fn ellipsoid_spot(
         radii_product_mm2: radii_product,
         power_mm2: power,
         reflectance,
-    }))
+    })
 }

@@ -25,10 +25,10 @@
 
 pub mod backlight;
 pub mod body;
+mod colour;
 pub mod lateral;
 
 mod frame;
-pub mod io;
 pub mod noise;
 pub mod optics;
 pub mod preview;
@@ -36,11 +36,10 @@ mod schedule;
 mod sequence;
 mod truth;
 
-pub use frame::{
-    frame_stem, render_frame, scene_transfer_matrix, RenderSettings, RenderedFrame, Renderer,
-};
+pub use colour::{light_names, scene_transfer_matrix, CAMERA_CSV, LENS_CSV};
+pub use frame::{frame_stem, render_frame, RenderSettings, RenderedFrame, Renderer};
 pub use schedule::{FrameParams, Schedule, ScheduleValue};
-pub use sequence::{render_sequence, FrameOutcome, SequenceReport};
+pub use sequence::{render_sequence, FrameFormat, FrameOutcome, SequenceReport};
 pub use truth::{FrameTruth, TruthGlarePoint};
 
 /// The sensor raster: frame size and the object-plane scale.

@@ -1,14 +1,42 @@
-//! A rendered sequence on disk: `<stem>.png` + `<stem>.truth.json` per frame, written
-//! atomically, in parallel, resumable (frames whose two files exist are kept).
+//! A rendered sequence on disk: `<stem>.png` (or `.tiff`) + `<stem>.truth.json` per frame,
+//! written atomically, in parallel, resumable (frames whose two files exist are kept).
 
 use super::frame::{frame_stem, Renderer};
-use super::io::{encode_png_rgb16, write_atomic};
 use super::schedule::FrameParams;
 use crate::error::{GlareError, Result};
+use crate::imaging::{write_atomic, write_frame};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+
+/// The file format of rendered frames: 16-bit RGB PNG or uncompressed 16-bit RGB TIFF.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FrameFormat {
+    #[default]
+    Png,
+    Tiff,
+}
+
+impl FrameFormat {
+    /// `png` or `tiff`; anything else is an error naming `field`.
+    pub fn parse(field: &str, text: &str) -> Result<Self> {
+        match text.to_ascii_lowercase().as_str() {
+            "png" => Ok(FrameFormat::Png),
+            "tif" | "tiff" => Ok(FrameFormat::Tiff),
+            _ => Err(GlareError::invalid(field, text, "png or tiff")),
+        }
+    }
+
+    /// The file extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            FrameFormat::Png => "png",
+            FrameFormat::Tiff => "tiff",
+        }
+    }
+}
 
 /// One frame's outcome.
 #[derive(Debug, Clone, Serialize)]
@@ -32,12 +60,14 @@ pub struct SequenceReport {
     pub elapsed_s: f64,
 }
 
-/// Renders `frames` into `out_dir` (created if missing). With `resume`, frames whose image and
-/// truth file both exist are skipped. `on_frame` is called once per finished frame.
+/// Renders `frames` into `out_dir` (created if missing) as `format` files. With `resume`,
+/// frames whose image and truth file both exist are skipped. `on_frame` is called once per
+/// finished frame.
 pub fn render_sequence(
     renderer: &Renderer,
     frames: &[FrameParams],
     out_dir: &Path,
+    format: FrameFormat,
     resume: bool,
     on_frame: &(dyn Fn() + Sync),
 ) -> Result<SequenceReport> {
@@ -51,7 +81,7 @@ pub fn render_sequence(
         .enumerate()
         .map(|(index, params)| {
             let stem = frame_stem(index);
-            let file = out_dir.join(format!("{stem}.png"));
+            let file = out_dir.join(format!("{stem}.{}", format.extension()));
             let truth_file = out_dir.join(format!("{stem}.truth.json"));
             if resume && file.is_file() && truth_file.is_file() {
                 on_frame();
@@ -66,12 +96,11 @@ pub fn render_sequence(
             }
             let t = Instant::now();
             let frame = renderer.render(params, index)?;
-            let png = encode_png_rgb16(frame.width, frame.height, &frame.rgb)?;
             let truth = serde_json::to_vec_pretty(&frame.truth).map_err(|e| {
                 GlareError::invalid("truth", e, "a serialisable truth (finite numbers)")
             })?;
             // truth last: a frame counts as done only when both files are there
-            write_atomic(&file, &png)?;
+            write_frame(&file, &frame.frame)?;
             write_atomic(&truth_file, &truth)?;
             on_frame();
             Ok(FrameOutcome {

@@ -32,6 +32,9 @@ pub struct TruthContour {
     pub centre_v_px: f64,
     pub width_px: f64,
     pub height_px: f64,
+    /// v of the substrate's shadow edge (sessile drops), px.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub substrate_v_px: Option<f64>,
 }
 
 /// Everything a frame was rendered from (the `<stem>.truth.json` file).
@@ -44,7 +47,8 @@ pub struct FrameTruth {
     pub rotation_deg: f64,
     pub diameter_mm: f64,
     pub glare_points: Vec<TruthGlarePoint>,
-    /// The silhouette contour, closed polyline in sensor pixels (u, v), first point not repeated.
+    /// The silhouette contour seen from the pinhole (the ellipsoid module's forward model),
+    /// closed polyline in sensor pixels (u, v), first point not repeated.
     pub contour_px: Vec<[f64; 2]>,
     pub contour: TruthContour,
     /// Δ of the p = 0 point of every lateral light and of the backlight's p = 1 point, px.
