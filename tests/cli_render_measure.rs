@@ -1,4 +1,4 @@
-//! `glare render` and `glare measure` on the default scene: files, JSON keys (issue 11's
+//! `glare render` and `glare measure` on the default scene (the paper's sessile rig): files, JSON keys (issue 11's
 //! contract), the round trip on the sphere, resume, bad input.
 
 use std::process::Command;
@@ -139,4 +139,14 @@ fn bad_input_names_the_field() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("aspect") && err.contains("0.5"), "{err}");
     assert!(!dir.path().join("r").join("frame_00000.png").exists());
+    let out = glare()
+        .args(["render", "--format", "bmp", "--out"])
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("--format") && err.contains("bmp"),
+        "{err}"
+    );
 }

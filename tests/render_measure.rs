@@ -302,3 +302,71 @@ fn tiff_frames_8_and_16_bit_and_multi_page_are_measured() {
         assert!(e.light == d.light && off < 0.5, "{e:?} {d:?}");
     }
 }
+
+#[test]
+fn sessile_cap_round_trip_recovers_substrate_axis_points_and_shape() {
+    // the paper's rig: 2 mm water drop on SiOx, γ = 80°
+    let mut scene = Scene::paper_rig();
+    scene.camera.frame_px = [320, 320];
+    let settings = RenderSettings {
+        lateral_irradiance: 8.0,
+        seed: 3,
+        ..RenderSettings::default()
+    };
+    let renderer = Renderer::new(&scene, &settings).unwrap();
+    let setup = setup_for(&renderer, &scene);
+    for (k, &(aspect, phi)) in [(1.0, 0.0), (1.25, 30.0), (1.2, 115.0)].iter().enumerate() {
+        let params = FrameParams {
+            aspect,
+            rotation_deg: phi,
+            ..FrameParams::of_scene(&scene)
+        };
+        let frame = renderer.render(&params, k).unwrap();
+        let truth = &frame.truth;
+        // the cap's p = 0 points; the backlight's p = 1 is hidden by the base (z < z_s)
+        assert_eq!(truth.glare_points.len(), 2, "{:?}", truth.glare_points);
+        let m = measure_frame(&setup, "f", "f.png", &frame.frame);
+        assert!(
+            !m.flags
+                .iter()
+                .any(|f| f.starts_with("no_") || f.contains("border")),
+            "{:?}",
+            m.flags
+        );
+        let sil = m.silhouette.as_ref().unwrap();
+        let v_sub = truth.contour.substrate_v_px.unwrap();
+        assert!(
+            (sil.substrate_v_px.unwrap() - v_sub).abs() < 0.3,
+            "{sil:?} vs {v_sub}"
+        );
+        assert!(
+            (sil.axis_u_px - truth.contour.axis_u_px).abs() < 0.2,
+            "{sil:?}"
+        );
+        assert!(
+            (sil.centre_v_px - truth.contour.centre_v_px).abs() < 0.3,
+            "{sil:?}"
+        );
+        for t in &truth.glare_points {
+            let p = m
+                .glare_points
+                .iter()
+                .find(|p| p.light == t.light && p.p == Some(t.p))
+                .unwrap_or_else(|| panic!("{} missing: {:?}", t.light, m.glare_points));
+            let off = (p.sensor_px[0] - t.sensor_px[0]).hypot(p.sensor_px[1] - t.sensor_px[1]);
+            assert!(off < 0.5, "A {aspect} φ {phi}: {} off by {off} px", t.light);
+        }
+        let shape = m.shape.as_ref().expect("a shape");
+        assert!(
+            (shape.aspect - aspect).abs() <= 2.0 * shape.uncertainty_aspect.max(0.002),
+            "A {aspect}: {shape:?}"
+        );
+        if aspect > 1.0 {
+            let dphi = shape.rotation_deg - phi;
+            assert!(
+                dphi.abs() <= 2.0 * shape.uncertainty_rotation_deg,
+                "φ {phi}: {shape:?}"
+            );
+        }
+    }
+}

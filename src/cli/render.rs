@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene file (TOML); default: the paper's section 4.2 rig (free 2 mm drop, red right and green left at θ = 95°, Φ = 45°, blue backlight).
+    /// Scene file (TOML); default: the paper's rig (2 mm water drop on SiOx, γ = 80°, red right and green left at θ = 95°, Φ = 45°, blue backlight).
     pub scene: Option<PathBuf>,
     /// Output directory: frame_NNNNN.png or .tiff (16-bit RGB) and frame_NNNNN.truth.json.
     #[arg(long)]
@@ -185,7 +185,7 @@ pub fn load_scene(path: Option<&Path>) -> Result<Scene> {
                 .with_context(|| format!("reading scene file {}", path.display()))?;
             Scene::from_toml(&text, &path.display().to_string())?
         }
-        None => glare::ellipsoid::paper_encoding_scene(),
+        None => Scene::paper_rig(),
     })
 }
 

@@ -20,6 +20,9 @@ pub struct Silhouette {
     pub level: f64,
     /// The contour touches the frame's border (the drop is cut off).
     pub touches_border: bool,
+    /// v of the substrate's edge under a sessile drop (the contour's lower bound), px.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub substrate_v_px: Option<f64>,
 }
 
 /// Traces the iso-`level` contours of `plane` (values below the level are "inside") and returns
@@ -152,7 +155,79 @@ pub fn silhouette(plane: &[f32], raster: &Raster, level: f64) -> Option<Silhouet
         contour_px: pts,
         level,
         touches_border,
+        substrate_v_px: None,
     })
+}
+
+/// Rows of the cut kept clear of the substrate's blurred edge, px.
+const SUBSTRATE_MARGIN_PX: f64 = 3.0;
+
+/// The edge of a substrate's shadow at the bottom of a backlight image, v in px: the dark length
+/// of the columns beside the drop (the outer eighths of the frame), median over them. `None`
+/// when the bottom of those columns is not dark (no substrate) or the frame is too small.
+pub fn substrate_edge(plane: &[f32], raster: &Raster, background: f64) -> Option<f64> {
+    let (w, h) = (raster.width as usize, raster.height as usize);
+    if w < 32 || h < 8 || plane.len() != w * h || background <= 0.0 {
+        return None;
+    }
+    let band = w / 8;
+    let mut edges: Vec<f64> = (2..band)
+        .chain(w - band..w - 2)
+        .filter(|&c| (plane[(h - 1) * w + c] as f64) < 0.25 * background)
+        .map(|c| {
+            let dark: f64 = (0..h)
+                .map(|r| 1.0 - plane[r * w + c] as f64 / background)
+                .sum();
+            h as f64 - dark // image y of the edge
+        })
+        .collect();
+    if edges.len() < band {
+        return None;
+    }
+    let mid = edges.len() / 2;
+    edges.select_nth_unstable_by(mid, f64::total_cmp);
+    let y = edges[mid];
+    (y > 1.0 && y < h as f64 - 1.0).then_some(0.5 * h as f64 - y)
+}
+
+/// The silhouette of a sessile drop standing on the substrate edge at `substrate_v`: the image
+/// below the edge (and [`SUBSTRATE_MARGIN_PX`] above it, its blur) is set clear, the cap's contour
+/// traced, and its lower bound put at the edge. Where the widest point is at the cut (contact
+/// angle below 90°: a corner, not a smooth extreme) the u-extent is the contour's last vertices
+/// above the cut.
+pub fn silhouette_on_substrate(
+    plane: &[f32],
+    raster: &Raster,
+    level: f64,
+    substrate_v: f64,
+) -> Option<Silhouette> {
+    let (w, h) = (raster.width as usize, raster.height as usize);
+    let cut_v = substrate_v + SUBSTRATE_MARGIN_PX;
+    let clear = (2.0 * level) as f32;
+    let mut cut = plane.to_vec();
+    for (r, row) in cut.chunks_mut(w).enumerate().take(h) {
+        if raster.centre_uv(0, r).1 < cut_v {
+            row.fill(clear);
+        }
+    }
+    let mut s = silhouette(&cut, raster, level)?;
+    let near_cut = |p: &[f64; 2]| p[1] < cut_v + 2.0;
+    let lo = s.contour_px.iter().min_by(|a, b| a[0].total_cmp(&b[0]))?;
+    let hi = s.contour_px.iter().max_by(|a, b| a[0].total_cmp(&b[0]))?;
+    let (mut umin, mut umax) = (
+        s.axis_u_px - 0.5 * s.width_px,
+        s.axis_u_px + 0.5 * s.width_px,
+    );
+    if near_cut(lo) || near_cut(hi) {
+        (umin, umax) = (lo[0], hi[0]);
+    }
+    let vmax = s.centre_v_px + 0.5 * s.height_px;
+    s.axis_u_px = 0.5 * (umin + umax);
+    s.width_px = umax - umin;
+    s.centre_v_px = 0.5 * (vmax + substrate_v);
+    s.height_px = vmax - substrate_v;
+    s.substrate_v_px = Some(substrate_v);
+    Some(s)
 }
 
 /// Edge position from the dark length in a 6-pixel window across the edge (along the row for a

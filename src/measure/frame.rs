@@ -1,6 +1,6 @@
 //! One frame: correction, contour, glare points, orders, Δ, shape, flags.
 
-use super::contour::{silhouette, Silhouette};
+use super::contour::{silhouette, silhouette_on_substrate, substrate_edge, Silhouette};
 use super::spots::{find_spots, Spot};
 use crate::error::{GlareError, Result};
 use crate::geometry::SphericalCap;
@@ -13,6 +13,7 @@ use crate::scene::{Media, Scene};
 use crate::spectrum::TransferMatrix;
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 
 /// What a frame is measured against.
 #[derive(Debug, Clone)]
@@ -200,11 +201,17 @@ pub fn measure_frame(
         .collect();
     // silhouette in the backlight image
     let back = &planes[index(&setup.scene.backlight.name)];
-    let background = border_median(back, &raster);
-    let sil = if background > 0.0 {
-        silhouette(back, &raster, 0.5 * background)
-    } else {
-        None
+    // a sessile drop stands on a substrate whose shadow fills the bottom: the clear background
+    // is then that of the top border, and the contour is the cap above the substrate's edge
+    let sessile = setup.scene.droplet.contact_angle_deg.is_some();
+    let background = border_median(back, &raster, sessile);
+    let substrate = sessile
+        .then(|| substrate_edge(back, &raster, background))
+        .flatten();
+    let sil = match substrate {
+        _ if background <= 0.0 => None,
+        Some(v) => silhouette_on_substrate(back, &raster, 0.5 * background, v),
+        None => silhouette(back, &raster, 0.5 * background),
     };
     let sil = sil.filter(|s| s.area_px2 > 50.0);
     if sil.is_none() {
@@ -315,7 +322,10 @@ pub fn measure_frame(
                     clipped: s.clipped,
                 });
             }
-            None => flags.push(format!("no_glare_point:{}", setup.scene.backlight.name)),
+            None if setup.shape.backlight_p1 => {
+                flags.push(format!("no_glare_point:{}", setup.scene.backlight.name))
+            }
+            None => {}
         }
     }
     let shape = match &sil {
@@ -351,13 +361,14 @@ pub fn measure_frame(
     }
 }
 
-/// Median of the frame's outermost 8 pixels on every side (the clear background).
-fn border_median(plane: &[f32], raster: &Raster) -> f64 {
+/// Median of the frame's outermost 8 pixels on every side, or of the top 8 rows only (`top`:
+/// a substrate fills the bottom): the clear background.
+fn border_median(plane: &[f32], raster: &Raster, top: bool) -> f64 {
     let (w, h) = (raster.width as usize, raster.height as usize);
     let b = 8.min(w / 4).min(h / 4).max(1);
     let mut v: Vec<f64> = (0..h)
         .flat_map(|r| (0..w).map(move |c| (r, c)))
-        .filter(|&(r, c)| r < b || c < b || r >= h - b || c >= w - b)
+        .filter(|&(r, c)| r < b || (!top && (c < b || r >= h - b || c >= w - b)))
         .map(|(r, c)| plane[r * w + c] as f64)
         .collect();
     if v.is_empty() {
@@ -427,7 +438,17 @@ fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u3
     ) else {
         return Vec::new();
     };
-    let radius_mm = 0.25 * (sil.width_px + sil.height_px) / setup.px_per_mm;
+    // the sphere of the contour: a free drop's centre and mean half-extent, or the cap's sphere
+    // (radius from the contact line's width, centre R·cos γ below the substrate edge)
+    let (radius_px, centre_v) = match (cap, sil.substrate_v_px) {
+        (Some(cap), Some(v_sub)) => {
+            let g = crate::units::deg_to_rad(cap.contact_angle_deg());
+            let r = 0.5 * sil.width_px / if g < FRAC_PI_2 { g.sin() } else { 1.0 };
+            (r, v_sub - r * g.cos())
+        }
+        _ => (0.25 * (sil.width_px + sil.height_px), sil.centre_v_px),
+    };
+    let radius_mm = radius_px / setup.px_per_mm;
     let options = GoOptions {
         pmax: setup.scene.study.pmax as u32,
         threshold: setup.scene.study.visibility_threshold,
@@ -446,7 +467,7 @@ fn predict(setup: &MeasureSetup, li: usize, sil: Option<&Silhouette>) -> Vec<(u3
             Some((
                 g.go.p,
                 g.go.relative_intensity.unwrap_or(1.0),
-                [px[0] + sil.axis_u_px, px[1] + sil.centre_v_px],
+                [px[0] + sil.axis_u_px, px[1] + centre_v],
             ))
         })
         .collect()

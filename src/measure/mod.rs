@@ -10,7 +10,10 @@
 //!   16-bit RGB, every page of a multi-page TIFF.
 //! - **Contour** ([`contour::silhouette`]): marching squares on the backlight's image at half
 //!   the clear background (the median of the frame border); the closed contour of largest
-//!   area. Axis = centre of the horizontal extent, from parabolas fitted at the extremes.
+//!   area. Axis = centre of the horizontal extent, from parabolas fitted at the extremes. On a
+//!   sessile scene ([`contour::silhouette_on_substrate`]) the substrate's shadow edge is found
+//!   first (dark length of the columns beside the drop) and the cap's contour traced above it;
+//!   the orders are then predicted on the cap's sphere.
 //! - **Glare points** ([`spots::find_spots`]): in each lateral light's image, within the
 //!   silhouette grown by 4 px, connected pixels above max(8σ, 3 % of the maximum), σ the MAD
 //!   noise; centre = centroid above 10 % of the spot's peak. The backlight's p = 1 spot: the

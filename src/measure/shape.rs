@@ -31,6 +31,9 @@ pub struct ShapeInverse {
     sphere_height_px: f64,
     /// Why there is no solver.
     unavailable: Option<String>,
+    /// The backlight's p = 1 point reaches the camera on the scene's sphere (not on a cap
+    /// whose base hides it).
+    pub backlight_p1: bool,
 }
 
 impl std::fmt::Debug for ShapeInverse {
@@ -68,7 +71,9 @@ impl ShapeInverse {
                 Err(e) => (None, Some(e.to_string())),
             }
         };
+        let backlight_p1 = sphere.point(&scene.backlight.name).is_some();
         Ok(ShapeInverse {
+            backlight_p1,
             solver,
             lights: names.iter().map(|n| n.to_string()).collect(),
             sphere_height_px: sphere.contour.height_px,
