@@ -263,6 +263,14 @@ fn bad_sweeps_name_the_field() {
     for bad in ["3/3", "1", "a/b", "0/0"] {
         assert!(Shard::parse(bad).unwrap_err().to_string().contains("shard"));
     }
+    // shards count from 0: 3/3 is one past the last, and the message says which is last
+    let err = Shard::parse("3/3").unwrap_err().to_string();
+    assert!(
+        err.contains("counted from 0") && err.contains("2/3"),
+        "{err}"
+    );
+    let last = Shard::parse("2/3").unwrap();
+    assert!(last.contains(5) && !last.contains(6));
 }
 
 #[test]

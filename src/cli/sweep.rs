@@ -19,7 +19,8 @@ pub struct SweepArgs {
     /// Output directory (sweep.json, points.jsonl, plots/).
     #[arg(long)]
     pub out: PathBuf,
-    /// Run only the points with index % n == i (0 ≤ i < n).
+    /// Run only the points with index % n == i: shard i of n, counted from 0 (0/4, 1/4, 2/4,
+    /// 3/4; SLURM's $SLURM_ARRAY_TASK_ID for --array=0-3 fits as is).
     #[arg(long)]
     pub shard: Option<String>,
     /// Continue an interrupted run in --out: finished points are skipped.

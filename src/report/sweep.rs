@@ -41,8 +41,18 @@ impl Shard {
             i.trim().parse::<usize>().map_err(|_| bad())?,
             n.trim().parse::<usize>().map_err(|_| bad())?,
         );
-        if count == 0 || index >= count {
+        if count == 0 {
             return Err(bad());
+        }
+        if index >= count {
+            return Err(GlareError::invalid(
+                "shard",
+                text,
+                format!(
+                    "i/n with 0 ≤ i < n: shards are counted from 0, so the last of {count} is {}/{count}",
+                    count - 1
+                ),
+            ));
         }
         Ok(Shard { index, count })
     }
