@@ -150,3 +150,38 @@ fn the_estimate_uses_the_first_quadrature_rule_and_scales_with_x_squared() {
     );
     assert!(big.check_budget(1e6).is_ok());
 }
+
+#[test]
+fn a_scene_reports_its_wave_images_and_a_go_only_scene_none() {
+    use glare::study::plan::plan_scene;
+    let mut scene = glare::scene::Scene::paper_rig();
+    // a 50 µm drop keeps the images small (x ≈ 250)
+    scene.droplet.diameter_mm = 0.05;
+    scene.outputs.plots = false;
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    let result = plan_scene(&scene)
+        .unwrap()
+        .compute_tracked(&tracker)
+        .unwrap();
+    let total = check_calls(&calls.into_inner().unwrap());
+    // two lights, two panels each, a Mie image and every imaged order per panel
+    let panels: usize = result
+        .lights
+        .iter()
+        .map(|l| l.wave.as_ref().unwrap().panels.len())
+        .sum();
+    assert_eq!(panels, 4);
+    assert!(total >= 4 * 32, "total {total}");
+    scene.outputs.images = false;
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    plan_scene(&scene)
+        .unwrap()
+        .compute_tracked(&tracker)
+        .unwrap();
+    assert!(
+        calls.into_inner().unwrap().is_empty(),
+        "GO only: no image work"
+    );
+}

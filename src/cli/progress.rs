@@ -31,10 +31,15 @@ pub fn start(
         );
     }
     let bar = bar(quiet, unit);
+    let tracker = tracker(&bar);
+    (bar, tracker)
+}
+
+/// A tracker moving `bar` (its length follows the growing total).
+pub fn tracker(bar: &ProgressBar) -> Tracker<impl Fn(u64, u64) + Sync> {
     let shown = bar.clone();
-    let tracker = Tracker::new(move |done, total| {
+    Tracker::new(move |done, total| {
         shown.set_length(total);
         shown.set_position(done);
-    });
-    (bar, tracker)
+    })
 }

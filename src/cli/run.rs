@@ -24,6 +24,9 @@ pub struct RunArgs {
     /// Refuse (exit 2) a plan estimated above this many seconds, naming cheaper choices.
     #[arg(long)]
     pub max_seconds: Option<f64>,
+    /// No estimate and no progress bar on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// The scene of a file, or the paper rig.
@@ -49,8 +52,14 @@ pub fn run(args: RunArgs) -> Result<()> {
     if let Some(budget) = args.max_seconds {
         plan.check_budget(budget)?;
     }
-    common::announce_estimate(plan.estimated_total_s);
-    let mut result = plan.compute()?;
+    if !args.quiet {
+        common::announce_estimate(plan.estimated_total_s);
+    }
+    // the bar counts the wave images' amplitude evaluations (GO and placement are not counted)
+    let bar = super::progress::bar(args.quiet, "image angles");
+    let tracker = super::progress::tracker(&bar);
+    let mut result = plan.compute_tracked(&tracker)?;
+    bar.finish_and_clear();
     let written = glare::report::write_scene_report(&args.out, &mut result, started)?;
     if args.json {
         common::print_json(&written.json)?;

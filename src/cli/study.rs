@@ -19,6 +19,9 @@ pub struct StudyArgs {
     /// Print the JSON summary on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+    /// No progress bar on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 pub fn run(args: StudyArgs) -> Result<()> {
@@ -26,7 +29,9 @@ pub fn run(args: StudyArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.file)
         .with_context(|| format!("reading study file {}", args.file.display()))?;
     let spec = StudyFile::from_toml_str(&text, &args.file.display().to_string())?;
-    let result = study::run_study(&spec)?;
+    let bar = super::progress::bar(args.quiet, "image angles");
+    let result = study::run_study_reporting(&spec, &super::progress::tracker(&bar))?;
+    bar.finish_and_clear();
     let figures = study::figures(&result, &spec);
     let png = plot::render_grid(&figures, spec.columns, spec.plot_size, ImageFormat::Png)?;
     let png_path = args.out.join(format!("{}.png", spec.name));

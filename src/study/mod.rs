@@ -28,8 +28,8 @@ pub use spec::{PanelSpec, StudyFile, WGridSpec, MAX_PANELS, MAX_STUDY_ORDER};
 use crate::debye::Component;
 use crate::error::Result;
 use crate::glare::{
-    attribute_peaks, find_peaks, glare_image, DebyeComponents, ImageSetup, Lens, MieAmplitudes,
-    PeakCriteria,
+    attribute_peaks, find_peaks, glare_image_tracked, DebyeComponents, ImageSetup, Lens,
+    MieAmplitudes, PeakCriteria,
 };
 use crate::go::{self, GoOptions};
 use crate::mie::TermRule;
@@ -206,6 +206,16 @@ pub fn run_study(study: &StudyFile) -> Result<StudyResult> {
     run_study_with(study, &media)
 }
 
+/// [`run_study`] reporting its images' amplitude evaluations to `progress`.
+pub fn run_study_reporting(
+    study: &StudyFile,
+    progress: &dyn crate::progress::Progress,
+) -> Result<StudyResult> {
+    study.validate()?;
+    let media = Media::resolve(&study.medium, &study.surrounding, &[study.temperature_c])?;
+    run_study_tracked(study, &media, &CoefficientCache::default(), progress)
+}
+
 /// Computes every panel of `study` with media already resolved at its temperature.
 pub fn run_study_with(study: &StudyFile, media: &Media) -> Result<StudyResult> {
     run_study_cached(study, media, &CoefficientCache::default())
@@ -252,6 +262,17 @@ pub fn run_study_cached(
     media: &Media,
     cache: &CoefficientCache,
 ) -> Result<StudyResult> {
+    run_study_tracked(study, media, cache, &crate::progress::Silent)
+}
+
+/// [`run_study_cached`] reporting every panel's amplitude evaluations (the Mie image and each
+/// order's) to `progress` ([`crate::glare::glare_image_tracked`]).
+pub fn run_study_tracked(
+    study: &StudyFile,
+    media: &Media,
+    cache: &CoefficientCache,
+    progress: &dyn crate::progress::Progress,
+) -> Result<StudyResult> {
     study.validate()?;
     let rel = media.relative_index(study.temperature_c, study.wavelength_nm)?;
     let x = size_parameter(study.diameter_mm, study.wavelength_nm, rel.n_surrounding.re)?;
@@ -263,7 +284,7 @@ pub fn run_study_cached(
         .panel
         .par_iter()
         .enumerate()
-        .map(|(i, spec)| run_panel(study, spec, i, x, m, mie, &w))
+        .map(|(i, spec)| run_panel(study, spec, i, (x, m, mie), &w, progress))
         .collect::<Result<_>>()?;
     Ok(StudyResult {
         name: study.name.clone(),
@@ -280,22 +301,20 @@ pub fn run_study_cached(
     })
 }
 
-#[allow(clippy::too_many_arguments)]
 fn run_panel(
     study: &StudyFile,
     spec: &PanelSpec,
     index: usize,
-    x: f64,
-    m: Complex64,
-    mie: &MieAmplitudes,
+    (x, m, mie): (f64, Complex64, &MieAmplitudes),
     w: &[f64],
+    progress: &dyn crate::progress::Progress,
 ) -> Result<PanelResult> {
     let start = Instant::now();
     let lens = Lens::HalfAngleDeg(study.half_aperture_deg);
     let mut setup = ImageSetup::new(x, spec.theta0_deg, lens);
     setup.w = w.to_vec();
     setup.tolerance = study.tolerance;
-    let total = glare_image(&setup, mie)?;
+    let total = glare_image_tracked(&setup, mie, progress)?;
     let total_peak = total.intensity().iter().fold(0.0f64, |a, v| a.max(*v));
     // each order to the tolerance of the total image's peak, not of its own
     let mut order_setup = setup.clone();
@@ -325,7 +344,7 @@ fn run_panel(
         imaged.iter().map(|&p| Component::Order(p)).collect(),
     )?;
     for (k, &p) in imaged.iter().enumerate() {
-        let image = glare_image(&order_setup, &components.view(k)?)?;
+        let image = glare_image_tracked(&order_setup, &components.view(k)?, progress)?;
         max_order_error = max_order_error.max(image.relative_error_estimate());
         let (imax, peak_intensity) =
             image

@@ -2,7 +2,7 @@
 //! wave-optics answer beside them — the glare-point image of each Debye order through the lens
 //! (paper Eq. 4), ranked by its peak — with where and why the two disagree.
 
-use super::{run_study_with, AngleGlarePoints, OrderResult, PanelPeak, StudyFile};
+use super::{AngleGlarePoints, OrderResult, PanelPeak, StudyFile};
 use crate::error::Result;
 use crate::go::{self, GlarePoint, GoOptions, Rainbow};
 use crate::scene::{limits, Media};
@@ -204,6 +204,16 @@ pub fn wave_comparison(
     theta_deg: f64,
     go_points: &[GlarePoint],
 ) -> Result<WaveComparison> {
+    wave_comparison_tracked(query, theta_deg, go_points, &crate::progress::Silent)
+}
+
+/// [`wave_comparison`] reporting its images' amplitude evaluations to `progress`.
+pub fn wave_comparison_tracked(
+    query: &WaveQuery,
+    theta_deg: f64,
+    go_points: &[GlarePoint],
+    progress: &dyn crate::progress::Progress,
+) -> Result<WaveComparison> {
     if query.pmax > WAVE_PMAX {
         return Err(GlareError::invalid(
             "pmax",
@@ -223,7 +233,8 @@ pub fn wave_comparison(
     spec.visibility_threshold = query.threshold;
     spec.validate()?;
     let media = Media::resolve(&spec.medium, &spec.surrounding, &[spec.temperature_c])?;
-    let result = run_study_with(&spec, &media)?;
+    let result =
+        super::run_study_tracked(&spec, &media, &super::CoefficientCache::default(), progress)?;
     let panel = &result.panels[0];
     let mut ranked: Vec<&OrderResult> = panel.orders.iter().collect();
     ranked.sort_by(|a, b| b.peak_intensity.total_cmp(&a.peak_intensity));

@@ -109,6 +109,11 @@ impl Plan {
         run_scene_cached(&self.scene, cache)
     }
 
+    /// [`Plan::compute`] reporting the wave images' amplitude evaluations to `progress`.
+    pub fn compute_tracked(&self, progress: &dyn crate::progress::Progress) -> Result<SceneResult> {
+        super::scene::run_scene_tracked(&self.scene, &CoefficientCache::default(), progress)
+    }
+
     /// Refuses a plan above `max_seconds`, naming the cheaper choices that still answer.
     pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
         crate::error::require_positive("max-seconds", max_seconds)?;

@@ -5,7 +5,7 @@
 //! azimuth and at the optimal azimuth. [`crate::report`] turns the result into Markdown, JSON
 //! and plots.
 
-use super::{run_study_cached, CoefficientCache, StudyFile, StudyResult};
+use super::{run_study_tracked, CoefficientCache, StudyFile, StudyResult};
 use crate::error::Result;
 use crate::go::{self, BandSpread, GlarePoint, GoOptions, Rainbow};
 use crate::rig::{self, PlacementOptions, Recommendation, RigGlarePoints};
@@ -127,6 +127,15 @@ pub fn run_scene(scene: &Scene) -> Result<SceneResult> {
 
 /// [`run_scene`] with the Mie coefficients of the wave images taken from (and left in) `cache`.
 pub fn run_scene_cached(scene: &Scene, cache: &CoefficientCache) -> Result<SceneResult> {
+    run_scene_tracked(scene, cache, &crate::progress::Silent)
+}
+
+/// [`run_scene_cached`] reporting the wave images' amplitude evaluations to `progress`.
+pub fn run_scene_tracked(
+    scene: &Scene,
+    cache: &CoefficientCache,
+    progress: &dyn crate::progress::Progress,
+) -> Result<SceneResult> {
     let start = std::time::Instant::now();
     scene.validate()?;
     let media = Media::resolve(
@@ -138,7 +147,7 @@ pub fn run_scene_cached(scene: &Scene, cache: &CoefficientCache) -> Result<Scene
     let lights = scene
         .lights
         .iter()
-        .map(|light| compute_light(scene, &media, light, &options, cache))
+        .map(|light| compute_light(scene, &media, light, &options, (cache, progress)))
         .collect::<Result<Vec<_>>>()?;
     let rainbow_dispersion = rainbow_dispersion(&media, scene.temperature_c)?;
     let placement = rig::recommend_with(
@@ -243,7 +252,7 @@ fn compute_light(
     media: &Media,
     light: &Light,
     options: &GoOptions,
-    cache: &CoefficientCache,
+    (cache, progress): (&CoefficientCache, &dyn crate::progress::Progress),
 ) -> Result<LightResult> {
     let rel = media.relative_index(scene.temperature_c, light.peak_nm)?;
     let (n_particle, n_surrounding, m) =
@@ -288,7 +297,10 @@ fn compute_light(
     };
     let (wave, wave_spec) = if scene.outputs.images {
         let spec = wave_study(scene, light, optimal_azimuth_deg);
-        (Some(run_study_cached(&spec, media, cache)?), Some(spec))
+        (
+            Some(run_study_tracked(&spec, media, cache, progress)?),
+            Some(spec),
+        )
     } else {
         (None, None)
     };
