@@ -2,25 +2,9 @@
 //! `glare convergence models` (JSON keys of the contract, values against the library,
 //! exit status 2 on bad input).
 
+mod common;
+use common::{glare, json_of};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn glare(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = glare(args);
-    assert!(
-        out.status.success(),
-        "glare {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
 
 fn fails_with_2(args: &[&str], needle: &str) {
     let out = glare(args);

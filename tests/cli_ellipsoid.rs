@@ -1,25 +1,9 @@
 //! CLI of `glare ellipsoid forward|inverse|sweep`: the JSON keys the issue names, an independent
 //! check of the reflection law and the projection from those keys alone, plots, bad input.
 
+mod common;
+use common::{glare, json_of};
 use serde_json::Value;
-use std::process::{Command, Output};
-
-fn glare(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = glare(args);
-    assert!(
-        out.status.success(),
-        "glare {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
 
 fn vec3(v: &Value) -> [f64; 3] {
     let a = v.as_array().unwrap();

@@ -1,33 +1,8 @@
 //! CLI of the geometrical-optics commands: `glare orders`, `glare rainbow` (JSON keys, values,
 //! plots, exit status 2 on bad input).
 
-use serde_json::Value;
-use std::process::{Command, Output};
-
-fn glare(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = glare(args);
-    assert!(
-        out.status.success(),
-        "glare {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
-
-fn fails_with_2(args: &[&str]) -> String {
-    let out = glare(args);
-    assert_eq!(out.status.code(), Some(2), "glare {args:?} should exit 2");
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(!err.trim().is_empty());
-    err
-}
+mod common;
+use common::{fails_with_2, glare, json_of};
 
 // Water (IAPWS 20 °C, vacuum λ) in air at 632 nm as constant models.
 const WATER: &[&str] = &[

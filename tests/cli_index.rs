@@ -1,25 +1,8 @@
 //! `glare index` end to end: JSON keys and values, exit status 2 with one stderr line on bad input.
 
-use serde_json::Value;
+mod common;
+use common::{glare, json_of};
 use std::io::Write;
-use std::process::{Command, Output};
-
-fn glare(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = glare(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
 
 /// Exit status 2 and exactly one non-empty stderr line, which is returned.
 fn fails(args: &[&str]) -> String {

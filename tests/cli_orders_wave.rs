@@ -1,15 +1,9 @@
 //! `glare orders --wave` on the command line: JSON keys, table, errors. The physics of the
 //! comparison is tested as library calls in `orders_wave.rs`.
 
+mod common;
+use common::glare;
 use serde_json::Value;
-use std::process::Command;
-
-fn glare(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn wave_json(theta: &str) -> Value {
     let o = glare(&[

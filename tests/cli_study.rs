@@ -1,14 +1,8 @@
 //! `glare study`: files written, JSON keys, errors naming the field (exit 2).
 
+mod common;
+use common::glare;
 use serde_json::Value;
-use std::process::Command;
-
-fn glare(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 const SMALL: &str = "name = \"small\"\nwavelength_nm = 632.0\ndiameter_mm = 0.2\n\
 orders = [0, 3]\nattribution_orders = [0, 2, 3]\n[w]\nstart = -1.1\nstop = 1.1\nstep = 0.005\n\

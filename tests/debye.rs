@@ -2,6 +2,8 @@
 //! orders against the mie module and the mpmath reference, absorption, the primary rainbow (Airy
 //! offset), the geometrical-optics intensity of p = 0, bad input and the CLI.
 
+mod common;
+use common::glare;
 use glare::debye::{amplitudes, Component, DebyeCoefficients, MAX_ORDER};
 use glare::mie::{self, TermRule};
 use num_complex::Complex64;
@@ -517,13 +519,6 @@ fn extremes_of_the_domain_stay_finite_and_sum_to_mie() {
             assert!(v.re.is_finite() && v.im.is_finite(), "x = {x}, m = {m}");
         }
     }
-}
-
-fn glare(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .unwrap()
 }
 
 #[test]

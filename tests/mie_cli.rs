@@ -1,14 +1,12 @@
 //! The `glare mie` and `glare bench mie` commands, run as a user would (the convergence study
 //! is tested as library calls in tests/convergence.rs).
 
+mod common;
 use serde_json::Value;
-use std::process::Command;
 
+/// Exit status, stdout and stderr of `glare args`.
 fn glare(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare");
+    let out = common::glare(args);
     (
         out.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&out.stdout).into_owned(),
@@ -198,7 +196,7 @@ fn bench_mie_peer_ratios_only_from_times_given() {
 #[test]
 fn bench_mie_follows_glare_simd() {
     let run = |simd: &str| {
-        Command::new(env!("CARGO_BIN_EXE_glare"))
+        std::process::Command::new(env!("CARGO_BIN_EXE_glare"))
             .args([
                 "bench",
                 "mie",

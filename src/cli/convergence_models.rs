@@ -5,9 +5,10 @@
 use super::common::{print_json, write_atomic, Timer};
 use anyhow::Result;
 use clap::Args;
-use glare::hierarchy::{convergence_figures, model_convergence_with};
-use glare::{plot, GlareError};
-use serde_json::json;
+use glare::hierarchy::model_convergence_with;
+use glare::plot;
+use glare::report::models;
+use glare::scene::text;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -35,94 +36,45 @@ pub struct ConvergenceModelsArgs {
     pub json: bool,
 }
 
-fn list<T: std::str::FromStr>(field: &str, text: &str, allowed: &str) -> Result<Vec<T>> {
-    text.split(',')
-        .map(|s| {
-            s.trim()
-                .parse::<T>()
-                .map_err(|_| GlareError::invalid(field, text, allowed).into())
-        })
-        .collect()
-}
-
 pub fn run(args: ConvergenceModelsArgs) -> Result<()> {
     let timer = Timer::start();
-    let xs: Vec<f64> = list(
+    let xs: Vec<f64> = text::list(
         "x",
         &args.x,
         "comma-separated size parameters, e.g. 1e3,1e4,1e5",
     )?;
-    let orders: Vec<u32> = list(
+    let orders: Vec<u32> = text::list(
         "orders",
         &args.orders,
         "comma-separated orders p ≥ 2, e.g. 2,3",
     )?;
-    let z: Vec<f64> = list(
-        "z-window",
-        &args.z_window.replace(':', ","),
-        "LO:HI, e.g. -8:6",
-    )?;
-    let [lo, hi] = z[..] else {
-        return Err(GlareError::invalid("z-window", &args.z_window, "LO:HI, e.g. -8:6").into());
-    };
+    let window = text::lo_hi("z-window", &args.z_window)?;
     let format = args
         .plot
         .as_deref()
         .map(plot::format_from_path)
         .transpose()?;
-    let study =
-        model_convergence_with(args.m, &xs, &orders, (lo, hi), args.points, &mut |d, n| {
-            eprintln!(
-                "convergence models: case {d}/{n} done ({:.1} s)",
-                timer.elapsed_s()
-            )
-        })?;
+    let study = model_convergence_with(args.m, &xs, &orders, window, args.points, &mut |d, n| {
+        eprintln!(
+            "convergence models: case {d}/{n} done ({:.1} s)",
+            timer.elapsed_s()
+        )
+    })?;
     if let (Some(path), Some(format)) = (&args.plot, format) {
-        let figures = convergence_figures(&study);
-        let columns = figures.len().min(2);
-        let size = (
-            900 * columns as u32,
-            650 * figures.len().div_ceil(columns) as u32,
-        );
-        write_atomic(path, &plot::render_grid(&figures, columns, size, format)?)?;
+        write_atomic(path, &models::models_plot(&study, format)?)?;
     }
-    let model = "reference: the Debye term of order p; error = max over the window of \
-                 |I − I_Debye| / max I_Debye (unpolarized; ∥, ⊥ alongside); run time = wall \
-                 time of that model for the window's angles, coefficients included; Mie's \
-                 \"error\" is what the other orders add (it answers the total, not one order); \
-                 estimated_* are the hierarchy's estimates (hierarchy::estimates, COSTS)";
     if args.json {
-        let mut v = serde_json::to_value(&study)?;
-        v["plot"] = json!(args.plot.as_ref().map(|p| p.display().to_string()));
-        v["model"] = json!(model);
-        v["elapsed_s"] = json!(timer.elapsed_s());
-        return print_json(&v);
+        let plot = args.plot.as_ref().map(|p| p.display().to_string());
+        return print_json(&models::models_json(
+            &study,
+            plot.as_deref(),
+            timer.elapsed_s(),
+        )?);
     }
-    println!(
-        "m = {}, z ∈ [{lo}, {hi}], {} angles per bow; {}",
-        study.m, args.points, study.cpu
-    );
-    println!(
-        "{:>3} {:>8} {:>15} {:>10} {:>10} {:>10} {:>11} {:>10} {:>11}",
-        "p", "x", "model", "error", "err ∥", "err ⊥", "time [s]", "est. error", "est. time"
-    );
-    for c in &study.cases {
-        for mp in &c.models {
-            let est = mp
-                .estimated_error
-                .map_or("-".to_string(), |e| format!("{e:.2e}"));
-            let est_s = mp
-                .estimated_seconds
-                .map_or("-".to_string(), |t| format!("{t:.3e}"));
-            println!(
-                "{:>3} {:>8.0e} {:>15} {:>10.2e} {:>10.2e} {:>10.2e} {:>11.3e} {:>10} {:>11}",
-                c.p, c.x, mp.model, mp.error, mp.error_par, mp.error_perp, mp.seconds, est, est_s
-            );
-        }
-    }
+    print!("{}", models::models_table(&study, args.points));
     if let Some(path) = &args.plot {
         println!("plot written to {}", path.display());
     }
-    println!("model: {model}");
+    println!("model: {}", models::MODELS_MODEL);
     Ok(())
 }

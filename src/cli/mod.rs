@@ -18,6 +18,7 @@ pub mod index;
 pub mod measure;
 pub mod mie;
 pub mod orders;
+pub mod orders_light;
 pub mod orders_model;
 pub mod plan;
 pub mod rainbow;

@@ -1,16 +1,15 @@
 //! `glare orders`: glare points of every Debye order at one scattering angle or over a range,
-//! from geometrical optics, as a table, JSON, or the "which orders appear where" map; `--wave`
-//! adds the per-order glare images (computed in `glare::study::orders`).
+//! from geometrical optics, as a table, JSON, or the "which orders appear where" map; one light
+//! with `--theta` is in `orders_light.rs`, `--model` in `orders_model.rs`.
 
 use crate::cli::common::{self, LightArgs, MediumArgs, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
-use glare::geometry::SphericalCap;
 use glare::go::GoOptions;
-use glare::rig::figures::light_camera_view;
-use glare::study::orders::{self as lib, OrdersOverRange, WaveQuery};
-use glare::{plot, report, GlareError};
-use serde_json::json;
+use glare::report::{self, orders};
+use glare::scene::limits;
+use glare::study::orders::{self as lib, OrdersOverRange};
+use glare::{plot, GlareError};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -87,112 +86,57 @@ pub fn run(args: OrdersArgs) -> Result<()> {
     options.validate()?;
     let model = lib::go_model(&options, &index_model);
     match (args.theta, &args.theta_range) {
-        (Some(theta), None) => {
-            if let Some(p) = &args.plot {
-                bail!(GlareError::invalid(
-                    "plot",
-                    p.display(),
-                    "--plot needs --theta-range START:STOP[:STEP] (use --plot-uv with --theta)"
-                ));
-            }
-            let light = args.light.position(theta)?;
-            let cap = match args.contact_angle {
-                Some(gamma) => Some(SphericalCap::new(glare::scene::limits::contact_angle_deg(
-                    "contact-angle",
-                    gamma,
-                )?)?),
-                None => None,
-            };
-            let query = match (args.wave, args.wavelength) {
-                (false, _) => None,
-                (true, None) => bail!(GlareError::invalid(
-                    "wave",
-                    "--index",
-                    "--wave with --wavelength NM (the image needs the size parameter and m(λ))"
-                )),
-                (true, Some(wavelength_nm)) => Some(WaveQuery {
-                    wavelength_nm,
-                    diameter_mm: args.diameter_mm,
-                    half_aperture_deg: args.half_aperture_deg,
-                    medium: args.medium.medium.clone(),
-                    surrounding: args.medium.surrounding.clone(),
-                    temperature_c: args.medium.temperature,
-                    pmax: args.pmax,
-                    threshold: args.threshold,
-                }),
-            };
-            let result =
-                lib::orders_at_light(m, &light, cap.as_ref(), &options, model, query.as_ref())?;
-            if let Some(path) = &args.plot_uv {
-                let peak_nm = args.wavelength.unwrap_or(550.0);
-                let fig = light_camera_view(&result.placed, peak_nm, cap.as_ref());
-                common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
-            }
-            if args.json {
-                report::require_finite(&result, "glare_points")?;
-                let mut v = serde_json::to_value(&result)?;
-                v["plot_uv"] = json!(args.plot_uv.as_ref().map(|p| p.display().to_string()));
-                v["elapsed_s"] = json!(timer.elapsed_s());
-                common::print_json(&v)?;
-            } else {
-                print!("{}", report::orders::orders_table(&result));
-                if let Some(w) = &result.wave {
-                    print!("{}", report::orders::wave_table(w));
-                }
-                if let Some(path) = &args.plot_uv {
-                    println!("camera view written to {}", path.display());
-                }
-            }
-        }
-        (None, Some(range)) => {
-            if args.wave {
-                bail!(GlareError::invalid(
-                    "wave",
-                    range,
-                    "--wave with a single --theta DEG (one image per order), not --theta-range"
-                ));
-            }
-            if args.light.elevation != 0.0 || args.contact_angle.is_some() || args.plot_uv.is_some()
-            {
-                bail!(GlareError::invalid(
-                    "theta-range",
-                    range,
-                    "a range of scattering angles Θ for the 2D map, without --elevation, \
-                     --contact-angle or --plot-uv (give one light with --theta)"
-                ));
-            }
-            let (start, stop, step, thetas) =
-                glare::scene::limits::angle_range("theta-range", range, 0.25, 200_000)?;
-            let result = OrdersOverRange::compute(m, &thetas, &options)?;
-            if let Some(path) = &args.plot {
-                let fig = report::figures::orders_map(
-                    m,
-                    (start, stop),
-                    &result.angle_points(),
-                    &result.rainbows,
-                )?;
-                common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
-            }
-            if args.json {
-                report::require_finite(&result, "results")?;
-                let mut v = serde_json::to_value(&result)?;
-                v["theta_range"] = json!({"start": start, "stop": stop, "step": step});
-                v["plot"] = json!(args.plot.as_ref().map(|p| p.display().to_string()));
-                v["model"] = json!(model);
-                v["elapsed_s"] = json!(timer.elapsed_s());
-                common::print_json(&v)?;
-            } else {
-                print!("{}", report::orders::orders_range_table(&result, &model));
-                if let Some(path) = &args.plot {
-                    println!("map written to {}", path.display());
-                }
-            }
-        }
+        (Some(theta), None) => super::orders_light::run(&args, m, theta, &options, model, &timer),
+        (None, Some(range)) => over_range(&args, m, range, &options, model, &timer),
         _ => bail!(GlareError::invalid(
             "theta",
             "(missing)",
             "--theta DEG or --theta-range START:STOP[:STEP]"
         )),
+    }
+}
+
+/// The 2D map over a range of scattering angles.
+fn over_range(
+    args: &OrdersArgs,
+    m: f64,
+    range: &str,
+    options: &GoOptions,
+    model: String,
+    timer: &Timer,
+) -> Result<()> {
+    if args.wave {
+        bail!(GlareError::invalid(
+            "wave",
+            range,
+            "--wave with a single --theta DEG (one image per order), not --theta-range"
+        ));
+    }
+    if args.light.elevation != 0.0 || args.contact_angle.is_some() || args.plot_uv.is_some() {
+        bail!(GlareError::invalid(
+            "theta-range",
+            range,
+            "a range of scattering angles Θ for the 2D map, without --elevation, \
+             --contact-angle or --plot-uv (give one light with --theta)"
+        ));
+    }
+    let (start, stop, step, thetas) = limits::angle_range("theta-range", range, 0.25, 200_000)?;
+    let result = OrdersOverRange::compute(m, &thetas, options)?;
+    let plot = args.plot.as_ref().map(|p| p.display().to_string());
+    if let Some(path) = &args.plot {
+        let points = result.angle_points();
+        let fig = report::figures::orders_map(m, (start, stop), &points, &result.rainbows)?;
+        common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
+    }
+    if args.json {
+        let range = (start, stop, step);
+        let v =
+            orders::orders_range_json(&result, range, plot.as_deref(), &model, timer.elapsed_s())?;
+        return common::print_json(&v);
+    }
+    print!("{}", orders::orders_range_table(&result, &model));
+    if let Some(path) = plot {
+        println!("map written to {path}");
     }
     Ok(())
 }

@@ -6,12 +6,17 @@
 //! file (temporary sibling + rename, so an interrupted run never leaves a half-written file).
 
 pub mod convergence;
+pub mod debye;
+pub mod dispersion;
 pub mod figures;
 mod finite;
 pub mod image;
+pub mod mie;
+pub mod models;
 pub mod orders;
 pub mod plan;
 mod scene;
+pub mod study;
 pub mod sweep;
 
 pub use finite::first_non_finite;
@@ -55,6 +60,19 @@ pub fn require_finite<T: serde::Serialize + ?Sized>(value: &T, what: &str) -> Re
             "refused (it would be written as null)",
         )),
     }
+}
+
+/// A typed result as a JSON value (its object keys sorted, the order the CLI prints), refused
+/// if it holds a NaN or ∞; `what` names the result in the error.
+pub fn json_value<T: serde::Serialize + ?Sized>(
+    value: &T,
+    what: &str,
+) -> Result<serde_json::Value> {
+    require_finite(value, what)?;
+    serde_json::to_value(value).map_err(|e| GlareError::Io {
+        path: what.into(),
+        message: e.to_string(),
+    })
 }
 
 /// Writes a file through a temporary sibling and a rename, so no half-written file is left.

@@ -1,7 +1,35 @@
 //! Tables of `glare orders`: GO glare points at one angle or over a range, and the wave answer.
 
+use crate::error::Result;
 use crate::study::orders::{OrdersAtLight, OrdersOverRange, WaveComparison};
+use serde_json::{json, Value};
 use std::fmt::Write as _;
+
+/// The JSON of one light: the result plus `plot_uv` (the camera view written, if any) and
+/// `elapsed_s`. Refuses a NaN.
+pub fn orders_json(result: &OrdersAtLight, plot_uv: Option<&str>, elapsed_s: f64) -> Result<Value> {
+    let mut v = super::json_value(result, "glare_points")?;
+    v["plot_uv"] = json!(plot_uv);
+    v["elapsed_s"] = json!(elapsed_s);
+    Ok(v)
+}
+
+/// The JSON of a range: the result plus `theta_range` {start, stop, step}, `plot` (the map
+/// written, if any), `model` and `elapsed_s`. Refuses a NaN.
+pub fn orders_range_json(
+    range: &OrdersOverRange,
+    (start, stop, step): (f64, f64, f64),
+    plot: Option<&str>,
+    model: &str,
+    elapsed_s: f64,
+) -> Result<Value> {
+    let mut v = super::json_value(range, "results")?;
+    v["theta_range"] = json!({"start": start, "stop": stop, "step": step});
+    v["plot"] = json!(plot);
+    v["model"] = json!(model);
+    v["elapsed_s"] = json!(elapsed_s);
+    Ok(v)
+}
 
 /// The GO table of one light: every glare point with its image-plane position (u, v) and its
 /// status on the drop.

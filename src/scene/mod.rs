@@ -5,8 +5,10 @@
 //! (the limits of each quantity live in [`limits`], shared with study and sweep files and the
 //! CLI). [`Media`] resolves the index models of a scene once for every temperature it needs.
 
+pub mod input;
 pub mod limits;
 mod media;
+pub mod text;
 
 pub use media::{check_model_name, Media};
 

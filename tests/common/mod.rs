@@ -1,9 +1,39 @@
-//! Loading the committed reference data (references/mie/*.json, Bohren & Huffman conventions).
+//! Shared by the integration tests: running the `glare` binary (the CLI tests), and loading the
+//! committed reference data (references/mie/*.json, Bohren & Huffman conventions).
 #![allow(dead_code)]
 
 use num_complex::Complex64;
 use serde_json::Value;
 use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// Runs the `glare` binary with `args`.
+pub fn glare(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_glare"))
+        .args(args)
+        .output()
+        .expect("run glare")
+}
+
+/// stdout of a run that must succeed, as one JSON object.
+pub fn json_of(args: &[&str]) -> Value {
+    let out = glare(args);
+    assert!(
+        out.status.success(),
+        "glare {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+/// stderr of a run that must fail with exit status 2 and say why.
+pub fn fails_with_2(args: &[&str]) -> String {
+    let out = glare(args);
+    assert_eq!(out.status.code(), Some(2), "glare {args:?} should exit 2");
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!err.trim().is_empty(), "glare {args:?}: empty stderr");
+    err
+}
 
 pub struct RefCase {
     pub id: String,
