@@ -5,9 +5,9 @@ use crate::cli::common::{self, MediumArgs, Timer};
 use anyhow::Result;
 use clap::Args;
 use glare::medium;
-use glare::report::dispersion::DispersionReport;
+use glare::report::dispersion::dispersion_table;
 use glare::scene::input;
-use glare::spectrum;
+use glare::spectrum::{self, DispersionReport};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -41,28 +41,24 @@ pub struct DispersionArgs {
 pub fn run(args: DispersionArgs) -> Result<()> {
     let timer = Timer::start();
     let peak_fwhm = args.peak.zip(args.fwhm);
-    let (band, band_definition) = input::led_band(peak_fwhm, args.spectrum.as_deref(), &args.band)?;
-    let media = args.medium.media();
-    let particle = medium::model_by_name(&media.medium, media.temperature_c)?;
-    let surrounding = medium::model_by_name(&media.surrounding, media.temperature_c)?;
-    let dispersion = spectrum::band_dispersion(
+    let (band, definition) = input::led_band(peak_fwhm, args.spectrum.as_deref(), &args.band)?;
+    let particle = medium::model_by_name(&args.medium.medium, args.medium.temperature)?;
+    let surrounding = medium::model_by_name(&args.medium.surrounding, args.medium.temperature)?;
+    let d = spectrum::band_dispersion(
         particle.as_ref(),
         surrounding.as_ref(),
         band,
         args.pmax,
         args.samples,
     )?;
-    let report = DispersionReport {
-        dispersion,
-        band_definition,
-        spectrum: args.spectrum.as_ref().map(|p| p.display().to_string()),
-        medium: media.medium,
-        surrounding: media.surrounding,
-        elapsed_s: timer.elapsed_s(),
-    };
+    let spectrum = args.spectrum.as_ref().map(|p| p.display().to_string());
+    let r = DispersionReport::new(d, definition, spectrum, timer.elapsed_s());
     if args.json {
-        return common::print_json(&report.json()?);
+        // through a Value: `model` of the flattened dispersion is overwritten by the report's
+        // (printed directly it would appear twice) and the keys come out sorted
+        return common::print_json(&glare::report::json_value(&r, "dispersion")?);
     }
-    print!("{}", report.table());
+    let (medium, surrounding) = (&args.medium.medium, &args.medium.surrounding);
+    print!("{}", dispersion_table(&r, medium, surrounding));
     Ok(())
 }

@@ -125,20 +125,15 @@ pub fn term_rule(terms: Option<usize>, tolerance: Option<f64>, wiscombe: bool) -
 }
 
 /// An LED's band (λ_lo, λ_hi) in nm and how it was defined: `peak ± FWHM/2` when `peak_fwhm`
-/// is given, else from the spectrum CSV at `spectrum` by `band` (`half-max`, or `power=F`, the
-/// central fraction F of the power).
+/// is given ([`crate::spectrum::peak_band`]), else from the spectrum CSV at `spectrum` by `band`
+/// (`half-max`, or `power=F`, the central fraction F of the power; [`crate::spectrum::spectrum_band`]).
 pub fn led_band(
     peak_fwhm: Option<(f64, f64)>,
     spectrum: Option<&Path>,
     band: &str,
 ) -> Result<((f64, f64), String)> {
     if let Some((peak, fwhm)) = peak_fwhm {
-        require_positive("--peak", peak)?;
-        require_positive("--fwhm", fwhm)?;
-        return Ok((
-            (peak - 0.5 * fwhm, peak + 0.5 * fwhm),
-            "peak ± FWHM/2".into(),
-        ));
+        return crate::spectrum::peak_band(peak, fwhm);
     }
     let Some(path) = spectrum else {
         return Err(GlareError::invalid(
@@ -147,21 +142,7 @@ pub fn led_band(
             "an LED spectrum CSV, or --peak with --fwhm",
         ));
     };
-    let curve = SpectralCurve::from_csv_file(path)?;
-    match band {
-        "half-max" => Ok((curve.half_maximum_band(), "half-maximum crossings".into())),
-        other => match other.strip_prefix("power=").map(str::parse::<f64>) {
-            Some(Ok(f)) => Ok((
-                curve.power_band(f)?,
-                format!("central {}% of the power", 100.0 * f),
-            )),
-            _ => Err(GlareError::invalid(
-                "--band",
-                other,
-                "half-max or power=F with 0 < F < 1, e.g. power=0.95",
-            )),
-        },
-    }
+    crate::spectrum::spectrum_band(&SpectralCurve::from_csv_file(path)?, band)
 }
 
 #[cfg(test)]
@@ -269,14 +250,10 @@ mod tests {
     fn led_bands() {
         let (b, how) = led_band(Some((632.0, 20.0)), None, "half-max").unwrap();
         assert_eq!((b, how.as_str()), ((622.0, 642.0), "peak ± FWHM/2"));
-        assert!(led_band(Some((-1.0, 20.0)), None, "")
-            .unwrap_err()
-            .to_string()
-            .contains("--peak"));
-        assert!(led_band(None, None, "half-max")
-            .unwrap_err()
-            .to_string()
-            .contains("--spectrum"));
+        let e = led_band(Some((-1.0, 20.0)), None, "").unwrap_err();
+        assert!(e.to_string().contains("--peak"), "{e}");
+        let e = led_band(None, None, "half-max").unwrap_err();
+        assert!(e.to_string().contains("--spectrum"), "{e}");
         let red = Path::new(env!("CARGO_MANIFEST_DIR")).join("references/spectra/red_632.csv");
         let (half, _) = led_band(None, Some(&red), "half-max").unwrap();
         let (p95, how) = led_band(None, Some(&red), "power=0.95").unwrap();
@@ -284,7 +261,9 @@ mod tests {
         // the central 95 % of the power is wider than the half-maximum band of an LED
         assert!(p95.0 < half.0 && half.1 < p95.1, "{p95:?} vs {half:?}");
         assert_eq!(how, "central 95% of the power");
-        let e = led_band(None, Some(&red), "power").unwrap_err().to_string();
-        assert!(e.contains("--band"), "{e}");
+        let e = led_band(None, Some(&red), "power").unwrap_err();
+        assert!(e.to_string().contains("--band"), "{e}");
+        let e = led_band(None, Some(Path::new("/nonexistent.csv")), "half-max").unwrap_err();
+        assert!(e.to_string().contains("/nonexistent.csv"), "{e}");
     }
 }
