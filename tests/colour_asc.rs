@@ -169,8 +169,12 @@ fn asc_of_the_shipped_curves_matches_the_independent_python_reference() {
     let text = std::fs::read_to_string(spectra_dir().join("asc_reference.json")).unwrap();
     let reference: Value = serde_json::from_str(&text).unwrap();
     let dir = spectra_dir();
-    let camera = CameraResponse::from_csv_file(&dir.join("camera_rgb.csv")).unwrap();
-    for case in reference["cases"].as_array().unwrap() {
+    let cases = reference["cases"].as_array().unwrap();
+    // the parametric and the measured (Nikon D5100, NPL) camera, each without and with a lens
+    assert_eq!(cases.len(), 4);
+    for case in cases {
+        let camera =
+            CameraResponse::from_csv_file(&dir.join(case["camera"].as_str().unwrap())).unwrap();
         let lights: Vec<(String, SpectralCurve)> = case["lights"]
             .as_array()
             .unwrap()

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Independent ASC reference (paper Eqs. 11-13) for the shipped example curves, pure Python.
+"""Independent ASC reference (paper Eqs. 11-13) for the shipped example curves, pure Python
+(the parametric camera_rgb.csv + lens_apo.csv, and the measured Nikon D5100 + ISO lens).
 
 t_ki = integral of L_i * S_k (* T_lens) over wavelength, for piecewise-linear curves that are zero
 outside their tables. On the union of the tables' grids the product of up to three linear pieces is
@@ -104,11 +105,11 @@ def sym_eigenvalues(s):
     return [a[i][i] for i in range(n)]
 
 
-def case(lens):
-    header, cam = read_table("camera_rgb.csv")
+def case(camera, lens):
+    header, cam = read_table(camera)
     channels = header[1:]
     lights = [(name, curve(read_table(f)[1], 1)) for name, f in LIGHTS]
-    extra = [curve(read_table("lens_apo.csv")[1], 1)] if lens else []
+    extra = [curve(read_table(lens)[1], 1)] if lens else []
     raw = [[integrate([spd, curve(cam, k + 1)] + extra) for _, spd in lights] for k in range(len(channels))]
     colmax = [max(raw[k][i] for k in range(len(channels))) for i in range(len(lights))]
     norm = [[raw[k][i] / colmax[i] for i in range(len(lights))] for k in range(len(channels))]
@@ -117,7 +118,8 @@ def case(lens):
     tt = [[sum(norm[k][i] * norm[k][j] for k in range(n)) for j in range(n)] for i in range(n)]
     ev = sorted(sym_eigenvalues(tt))
     return {
-        "lens": "lens_apo.csv" if lens else None,
+        "camera": camera,
+        "lens": lens,
         "lights": [name for name, _ in LIGHTS],
         "light_files": [f for _, f in LIGHTS],
         "channels": channels,
@@ -131,7 +133,12 @@ def case(lens):
 def main():
     out = {
         "generated_by": "references/spectra/asc_reference.py (pure Python: Simpson per union-grid segment, Gauss-Jordan, Jacobi)",
-        "cases": [case(False), case(True)],
+        "cases": [
+            case("camera_rgb.csv", None),
+            case("camera_rgb.csv", "lens_apo.csv"),
+            case("camera_nikon_d5100_npl.csv", None),
+            case("camera_nikon_d5100_npl.csv", "lens_iso7589.csv"),
+        ],
     }
     with open(os.path.join(HERE, "asc_reference.json"), "w") as f:
         json.dump(out, f, indent=1)
