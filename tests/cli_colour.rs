@@ -481,3 +481,134 @@ fn dispersion_command() {
     let (_, err) = fails_with_2(&["dispersion", "--spectrum", &red, "--medium", "nope"]);
     assert!(err.contains("nope"), "{err}");
 }
+
+#[test]
+fn measured_camera_curves_give_a_well_conditioned_asc_matrix() {
+    let d = spectra_dir();
+    let v = ok_json(&[
+        "crosstalk",
+        "--lights",
+        &lights_arg(),
+        "--camera",
+        &s(&d.join("camera_nikon_d5100_npl.csv")),
+        "--lens",
+        &s(&d.join("lens_iso7589.csv")),
+        "--json",
+    ]);
+    // each LED is brightest in its own channel (rows R, G, B; columns blue, green, red)
+    let tn = &v["transfer_normalized"];
+    for (light, channel) in [(0, 2), (1, 1), (2, 0)] {
+        assert_eq!(tn[channel][light].as_f64(), Some(1.0), "{tn}");
+    }
+    let k = v["condition_number"].as_f64().unwrap();
+    assert!(k > 1.0 && k < 3.0, "{k}");
+    assert!(v["source"]["camera"]
+        .as_str()
+        .unwrap()
+        .ends_with("camera_nikon_d5100_npl.csv"));
+}
+
+#[test]
+fn bad_matrix_files_are_named_and_failed_runs_keep_what_was_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = write_matrix(dir.path());
+    let kept = std::fs::read(&t).unwrap();
+    let cam = s(&spectra_dir().join("camera_rgb.csv"));
+    // a failing `crosstalk --out` leaves the existing matrix file as it was
+    let blue = s(&spectra_dir().join("blue_455.csv"));
+    let twice = format!("a={blue},b={blue}");
+    let (_, err) = fails_with_2(&[
+        "crosstalk",
+        "--lights",
+        &twice,
+        "--camera",
+        &cam,
+        "--out",
+        &s(&t),
+    ]);
+    assert!(err.contains("condition number"), "{err}");
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(
+        &bad,
+        "wavelength_nm,R,G,B\n-400,0.1,0.2,0.3\n500,0.1,0.2,0.3\n",
+    )
+    .unwrap();
+    let (_, err) = fails_with_2(&[
+        "crosstalk",
+        "--lights",
+        &lights_arg(),
+        "--camera",
+        &s(&bad),
+        "--out",
+        &s(&t),
+    ]);
+    assert!(err.contains("bad.csv") && err.contains("-400"), "{err}");
+    assert_eq!(std::fs::read(&t).unwrap(), kept);
+
+    let rec = dir.path().join("rec");
+    write_frame(&rec.join("f0.png"), &frame(0, 1.0, None)).unwrap();
+    // lights that do not match the matrix's columns, for correct and for the metric
+    let mut v: Value = serde_json::from_slice(&kept).unwrap();
+    v["lights"] = serde_json::json!(["blue", "green"]);
+    let edited = dir.path().join("edited.json");
+    std::fs::write(&edited, v.to_string()).unwrap();
+    let out = dir.path().join("out");
+    let correct = |m: &Path| {
+        fails_with_2(&[
+            "correct",
+            "--matrix",
+            &s(m),
+            "--input",
+            &s(&rec),
+            "--output",
+            &s(&out),
+        ])
+        .1
+    };
+    let err = correct(&edited);
+    assert!(
+        err.contains("edited.json") && err.contains("lights blue,green"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written for a refused matrix");
+    let (_, err) = fails_with_2(&[
+        "crosstalk-metric",
+        "--matrix",
+        &s(&edited),
+        "--input",
+        &s(&rec),
+        "--light",
+        "green",
+    ]);
+    assert!(err.contains("edited.json"), "{err}");
+    // a two-channel matrix cannot correct RGB frames
+    let two = dir.path().join("two.json");
+    std::fs::write(
+        &two,
+        r#"{"lights":["a","b"],"channels":["R","G"],"transfer":[[1,0.1],[0.2,1]]}"#,
+    )
+    .unwrap();
+    let err = correct(&two);
+    assert!(
+        err.contains("matrix channels") && err.contains("R,G") && err.contains("3 channels"),
+        "{err}"
+    );
+    // a run that fails on a frame keeps the outputs of an earlier run of the good frames
+    let ok = ok_json(&[
+        "correct",
+        "--matrix",
+        &s(&t),
+        "--input",
+        &s(&rec),
+        "--output",
+        &s(&out),
+        "--json",
+    ]);
+    assert_eq!(ok["report"]["corrected"], 1);
+    let first = std::fs::read(out.join("f0.green.png")).unwrap();
+    std::fs::write(rec.join("f1.png"), b"\x89PNG\r\n\x1a\nbroken").unwrap();
+    let err = correct(&t);
+    assert!(err.contains("failed: f1"), "{err}");
+    assert_eq!(std::fs::read(out.join("f0.green.png")).unwrap(), first);
+    assert!(out.join(glare::imaging::REPORT).is_file());
+}
