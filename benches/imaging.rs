@@ -107,6 +107,34 @@ fn bench_frame(c: &mut Criterion) {
         one.install(|| b.iter(|| corr.correct_into(&f, &mut planes, &mut mask).unwrap()))
     });
     g.finish();
+    // The machine is shared: the fastest of many runs is the least disturbed by other
+    // processes (criterion's mean above includes their load). Printed with the load average.
+    let mut best = |label: &str, run: &mut dyn FnMut()| {
+        let mut t = f64::INFINITY;
+        for _ in 0..300 {
+            let s = Instant::now();
+            run();
+            t = t.min(s.elapsed().as_secs_f64());
+        }
+        let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+        println!(
+            "correct_frame/{label}: best of 300 {:.3} ms = {:.0} Mpixel/s (load average {})",
+            1e3 * t,
+            n as f64 / t / 1e6,
+            load.split_whitespace()
+                .take(3)
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
+    };
+    best("all_threads", &mut || {
+        corr.correct_into(&f, &mut planes, &mut mask).unwrap();
+    });
+    one.install(|| {
+        best("one_thread", &mut || {
+            corr.correct_into(&f, &mut planes, &mut mask).unwrap();
+        })
+    });
 }
 
 fn dir_bytes(d: &Path) -> u64 {
