@@ -109,7 +109,7 @@ fn bench_frame(c: &mut Criterion) {
     g.finish();
     // The machine is shared: the fastest of many runs is the least disturbed by other
     // processes (criterion's mean above includes their load). Printed with the load average.
-    let mut best = |label: &str, run: &mut dyn FnMut()| {
+    let best = |label: &str, run: &mut dyn FnMut()| {
         let mut t = f64::INFINITY;
         for _ in 0..300 {
             let s = Instant::now();
