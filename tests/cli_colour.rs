@@ -3,29 +3,13 @@
 //! exit status 2 while the rest is processed, resume, inputs untouched).
 
 mod colour_common;
+mod common;
 
 use colour_common::{asc_matrix, droplet_lights, only, spectra_dir};
+use common::{glare, json_of as ok_json};
 use glare::imaging::{mix_frame, write_frame, write_tiff_pages, Frame, MixOptions};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn glare(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
-
-fn ok_json(args: &[&str]) -> Value {
-    let out = glare(args);
-    assert!(
-        out.status.success(),
-        "glare {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
-}
 
 fn fails_with_2(args: &[&str]) -> (String, String) {
     let out = glare(args);

@@ -1,13 +1,10 @@
 //! Shared CLI pieces: the clap arguments of a medium, a sphere and a light (resolved by
 //! `glare::scene::input`), JSON output, atomic writes, the timer.
 
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::medium::RelativeIndexValue;
 use glare::scene::input::{self, MediaChoice, SphereSpec};
-use glare::GlareError;
-use num_complex::Complex64;
-use serde_json::Value;
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
@@ -112,30 +109,14 @@ pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<
 }
 
 /// Prints one JSON object on stdout. Refuses NaN/∞ anywhere in a typed value
-/// ([`glare::report::require_finite`]); a `Value` from `json!` has already turned them into
-/// null, so its numbers go through [`finite`].
+/// ([`glare::report::require_finite`]); a `Value` has already turned them into null, so it
+/// is made from a typed result by [`glare::report::json_value`], which refuses them first.
 pub fn print_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<()> {
     glare::report::require_finite(value, "JSON output")?;
     let text = serde_json::to_string_pretty(value)?;
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "{text}")?;
     Ok(())
-}
-
-/// A JSON number from an f64 that must be finite; the error names the field.
-pub fn finite(field: &str, v: f64) -> Result<Value> {
-    if !v.is_finite() {
-        bail!(GlareError::non_finite(field, v, "refused in the output"));
-    }
-    Ok(Value::from(v))
-}
-
-/// `[re, im]` as JSON.
-pub fn complex_json(field: &str, z: Complex64) -> Result<Value> {
-    Ok(Value::Array(vec![
-        finite(field, z.re)?,
-        finite(field, z.im)?,
-    ]))
 }
 
 /// Writes a file through a temporary sibling and a rename, so no half-written file is left.

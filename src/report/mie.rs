@@ -2,7 +2,7 @@
 //! table, the CSV of amplitudes and Mueller elements per angle, and the |S|² plot.
 
 use crate::error::Result;
-use crate::mie::{self, MieSolution, TermRule};
+use crate::mie::{self, Efficiencies, MieSolution, TermRule};
 use crate::plot::{self, Figure, Series};
 use crate::scene::input::Sphere;
 use num_complex::Complex64;
@@ -17,12 +17,9 @@ pub struct MieReport {
     pub m: [f64; 2],
     pub terms: usize,
     pub wiscombe_terms: usize,
-    pub qext: f64,
-    pub qsca: f64,
-    pub qabs: f64,
-    pub qback: f64,
-    pub qpr: f64,
-    pub g: f64,
+    /// Q_ext, Q_sca, Q_abs, Q_back, Q_pr and g.
+    #[serde(flatten)]
+    pub efficiencies: Efficiencies,
     pub angles_deg: Vec<f64>,
     /// S1 per angle as [re, im] (Bohren & Huffman (4.74)).
     pub s1: Vec<[f64; 2]>,
@@ -70,12 +67,7 @@ impl MieReport {
             m: pair(sphere.m),
             terms: c.terms(),
             wiscombe_terms: c.wiscombe_terms(),
-            qext: e.qext,
-            qsca: e.qsca,
-            qabs: e.qabs,
-            qback: e.qback,
-            qpr: e.qpr,
-            g: e.g,
+            efficiencies: *e,
             angles_deg: amp.angles_deg.clone(),
             s1: amp.s1.iter().copied().map(pair).collect(),
             s2: amp.s2.iter().copied().map(pair).collect(),
@@ -106,15 +98,16 @@ impl MieReport {
             "  terms = {}   (rule: {}; Wiscombe's N = {})",
             self.terms, self.model.terms_rule, self.wiscombe_terms
         );
+        let e = &self.efficiencies;
         let _ = writeln!(
             out,
             "  Q_ext  = {:<20.12e}  Q_sca = {:<20.12e}  Q_abs = {:.12e}",
-            self.qext, self.qsca, self.qabs
+            e.qext, e.qsca, e.qabs
         );
         let _ = writeln!(
             out,
             "  Q_back = {:<20.12e}  Q_pr  = {:<20.12e}  g     = {:.12e}",
-            self.qback, self.qpr, self.g
+            e.qback, e.qpr, e.g
         );
         let _ = writeln!(
             out,
@@ -234,10 +227,11 @@ mod tests {
             r.s1[90],
             [sol.amplitudes.s1[90].re, sol.amplitudes.s1[90].im]
         );
-        assert_eq!((r.qext, r.g), (sol.efficiencies.qext, sol.efficiencies.g));
+        assert_eq!(r.efficiencies, sol.efficiencies);
         assert_eq!(r.model.terms_rule, "fixed 20 terms");
         // optical theorem, BH (4.76): Q_ext = 4/x² Re S(0)
-        assert!((r.qext - 4.0 / 100.0 * r.s1[0][0]).abs() < 1e-12 * r.qext);
+        let qext = r.efficiencies.qext;
+        assert!((qext - 4.0 / 100.0 * r.s1[0][0]).abs() < 1e-12 * qext);
         let v = serde_json::to_value(&r).unwrap();
         for key in [
             "x",

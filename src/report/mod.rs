@@ -11,6 +11,7 @@ pub mod dispersion;
 pub mod figures;
 mod finite;
 pub mod image;
+pub mod index;
 pub mod mie;
 pub mod models;
 pub mod orders;
