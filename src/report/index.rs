@@ -146,8 +146,14 @@ mod tests {
             temperature_c: 20.0,
         };
         let r = IndexReport::compute(&media, 589.0).unwrap();
-        // IAPWS R9-97 at 20 °C, 589 nm: n = 1.3330 (to 1e-4); air ≈ 1.00027
-        assert!((r.n - 1.3330).abs() < 2e-4, "{}", r.n);
+        // water at 20 °C, sodium D line: n_D = 1.3330 against air (handbook value), so
+        // m = 1.3330 and n = m · n_air against vacuum; air ≈ 1.00027
+        assert!(
+            (r.m_relative[0] - 1.3330).abs() < 1e-4,
+            "{:?}",
+            r.m_relative
+        );
+        assert!((r.n - 1.3330 * 1.00027).abs() < 1e-4, "{}", r.n);
         assert!(
             (r.n_surrounding - 1.00027).abs() < 2e-5,
             "{}",
