@@ -53,3 +53,27 @@ fn the_committed_files_pass_the_fuzz_checks() {
     glare::fuzz_check::study(&text("studies/fig10.toml")).unwrap();
     glare::fuzz_check::scene(&glare::scene::Scene::paper_rig().to_toml()).unwrap();
 }
+
+/// How deep a local fuzz corpus goes: inputs accepted (parsed, validated and planned) against
+/// refused. `cargo test --test fuzz_regressions -- --ignored --nocapture` after a fuzz run.
+#[test]
+#[ignore = "needs a local fuzz/corpus (docs/FUZZING.md)"]
+fn corpus_depth() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
+    let checks: [(&str, fn(&str) -> glare::Result<()>); 3] = [
+        ("scene", glare::fuzz_check::scene),
+        ("study", glare::fuzz_check::study),
+        ("sweep", glare::fuzz_check::sweep),
+    ];
+    for (kind, check) in checks {
+        let (mut ok, mut refused) = (0, 0);
+        for entry in std::fs::read_dir(root.join(kind)).into_iter().flatten() {
+            let bytes = std::fs::read(entry.unwrap().path()).unwrap();
+            match std::str::from_utf8(&bytes).map(check) {
+                Ok(Ok(())) => ok += 1,
+                _ => refused += 1,
+            }
+        }
+        eprintln!("{kind}: {ok} accepted and planned, {refused} refused");
+    }
+}
