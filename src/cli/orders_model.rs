@@ -5,8 +5,8 @@ use super::common::{print_json, Timer};
 use super::orders::OrdersArgs;
 use anyhow::{bail, Result};
 use glare::hierarchy::{answer, Selection, Sphere};
-use glare::{report, GlareError};
-use serde_json::json;
+use glare::report::orders;
+use glare::GlareError;
 
 pub fn run(args: &OrdersArgs) -> Result<()> {
     let timer = Timer::start();
@@ -51,38 +51,12 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
     )?;
     let model = format!("{}; m from {index_model}", result.model);
     if args.json {
-        report::require_finite(&result.orders, "orders")?;
-        let mut v = serde_json::to_value(&result)?;
-        v["model"] = json!(model);
-        v["elapsed_s"] = json!(timer.elapsed_s());
-        return print_json(&v);
+        return print_json(&orders::model_answer_json(
+            &result,
+            &model,
+            timer.elapsed_s(),
+        )?);
     }
-    println!("θ = {theta}°, x = {x:.1}, m = {m:.6}, --model {text}");
-    println!(
-        "{:>3} {:>6} {:>11} {:>11} {:>9} {:>8} {:>9}  GO w",
-        "p", "model", "I∥ /x²", "I⊥ /x²", "relative", "visible", "error"
-    );
-    for o in &result.orders {
-        let error = o
-            .error_estimate
-            .map_or("-".to_string(), |e| format!("{e:.1e}"));
-        let w: Vec<String> = o.go_w.iter().map(|w| format!("{w:+.4}")).collect();
-        let bow = o
-            .rainbow_deg
-            .map_or(String::new(), |r| format!("  (bow at {r:.3}°)"));
-        println!(
-            "{:>3} {:>6} {:>11.4e} {:>11.4e} {:>9.2e} {:>8} {:>9}  {}{}",
-            o.p,
-            o.model.name(),
-            o.intensity_par,
-            o.intensity_perp,
-            o.relative_intensity,
-            if o.visible { "yes" } else { "no" },
-            error,
-            w.join(" "),
-            bow
-        );
-    }
-    println!("model: {model}");
+    print!("{}", orders::model_answer_table(&result, text, &model));
     Ok(())
 }

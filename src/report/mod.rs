@@ -16,6 +16,7 @@ pub mod mie;
 pub mod models;
 pub mod orders;
 pub mod plan;
+pub mod rainbow;
 mod scene;
 pub mod study;
 pub mod sweep;

@@ -1,6 +1,7 @@
 //! Tables of `glare orders`: GO glare points at one angle or over a range, and the wave answer.
 
 use crate::error::Result;
+use crate::hierarchy::OrdersAnswer;
 use crate::study::orders::{OrdersAtLight, OrdersOverRange, WaveComparison};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
@@ -184,5 +185,54 @@ pub fn wave_table(wave: &WaveComparison) -> String {
             let _ = writeln!(out, "  - {d}");
         }
     }
+    out
+}
+
+/// The JSON of `glare orders --model`: the answer with `model` (the answer's model line and
+/// where m came from) and `elapsed_s`. Refuses a NaN.
+pub fn model_answer_json(answer: &OrdersAnswer, model: &str, elapsed_s: f64) -> Result<Value> {
+    let mut v = super::json_value(answer, "orders")?;
+    v["model"] = json!(model);
+    v["elapsed_s"] = json!(elapsed_s);
+    Ok(v)
+}
+
+/// The table of `glare orders --model TEXT`: per order the model that answered, I∥ and I⊥ over
+/// x², the relative intensity, visibility, error estimate and the GO positions w.
+pub fn model_answer_table(answer: &OrdersAnswer, selection_text: &str, model: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "θ = {}°, x = {:.1}, m = {:.6}, --model {selection_text}",
+        answer.theta_deg, answer.x, answer.m_relative
+    );
+    let _ = writeln!(
+        out,
+        "{:>3} {:>6} {:>11} {:>11} {:>9} {:>8} {:>9}  GO w",
+        "p", "model", "I∥ /x²", "I⊥ /x²", "relative", "visible", "error"
+    );
+    for o in &answer.orders {
+        let error = o
+            .error_estimate
+            .map_or("-".to_string(), |e| format!("{e:.1e}"));
+        let w: Vec<String> = o.go_w.iter().map(|w| format!("{w:+.4}")).collect();
+        let bow = o
+            .rainbow_deg
+            .map_or(String::new(), |r| format!("  (bow at {r:.3}°)"));
+        let _ = writeln!(
+            out,
+            "{:>3} {:>6} {:>11.4e} {:>11.4e} {:>9.2e} {:>8} {:>9}  {}{}",
+            o.p,
+            o.model.name(),
+            o.intensity_par,
+            o.intensity_perp,
+            o.relative_intensity,
+            if o.visible { "yes" } else { "no" },
+            error,
+            w.join(" "),
+            bow
+        );
+    }
+    let _ = writeln!(out, "model: {model}");
     out
 }

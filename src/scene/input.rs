@@ -97,6 +97,28 @@ impl SphereSpec {
     }
 }
 
+/// The size parameter for Airy theory (`--airy`): `x` given, or from `diameter_mm` and the
+/// vacuum `wavelength_nm` in `media`.
+pub fn airy_size_parameter(
+    x: Option<f64>,
+    diameter_mm: Option<f64>,
+    wavelength_nm: Option<f64>,
+    media: &MediaChoice,
+) -> Result<f64> {
+    match (x, diameter_mm, wavelength_nm) {
+        (Some(x), _, _) => Ok(x),
+        (None, Some(d), Some(wl)) => {
+            let rel = media.relative_index(wl)?;
+            crate::units::size_parameter(d, wl, rel.n_surrounding.re)
+        }
+        _ => Err(GlareError::invalid(
+            "airy",
+            "(no size)",
+            "--airy with --diameter-mm MM and --wavelength NM, or with --x X",
+        )),
+    }
+}
+
 /// A light at azimuth θ (`theta`), elevation Φ (`elevation`) and side `right` or `left`
 /// (`side`), validated by the limits every scene and sweep uses.
 pub fn light(azimuth_deg: f64, elevation_deg: f64, side: &str) -> Result<LightPosition> {
@@ -206,6 +228,23 @@ mod tests {
         assert!((m - 1.3321256 / 1.00027).abs() < 1e-12);
         assert!(media.go_index(None, None).is_err());
         assert!(media.relative_index(0.0).is_err());
+    }
+
+    #[test]
+    fn airy_sizes() {
+        let media = water_in_air();
+        assert_eq!(
+            airy_size_parameter(Some(5e3), None, None, &media).unwrap(),
+            5e3
+        );
+        let x = airy_size_parameter(None, Some(2.0), Some(632.0), &media).unwrap();
+        assert!((x - std::f64::consts::PI * 2e-3 * 1.00027 / 632e-9).abs() < 1e-6);
+        let e = airy_size_parameter(None, Some(2.0), None, &media).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("--diameter-mm MM and --wavelength NM"),
+            "{e}"
+        );
     }
 
     #[test]
