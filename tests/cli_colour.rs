@@ -432,10 +432,46 @@ fn crosstalk_metric_table_plot_and_unknown_light() {
     // raw: the blue channel sees 29 % of the green light; corrected: noise level only
     assert!(before > 0.2 && after < 0.01, "{before} → {after}");
     assert!(m["median_residual_crosstalk_clipped"].as_f64().unwrap() > after);
+    assert!(m["frames"][0]["raw_crosstalk"].as_f64().is_some());
     assert_eq!(&std::fs::read(&plot).unwrap()[1..4], b"PNG");
     let table = std::fs::read_to_string(&csv).unwrap();
     assert_eq!(table.lines().count(), 13);
     assert!(table.starts_with("frame,name,raw_R,raw_G,raw_B,corrected_blue"));
+    // a frame with the light off (dark level only): its ratios are undefined, shown as null
+    // and as empty CSV fields, never inf/NaN; the medians come from the other frames
+    let off = Frame::new(96, 64, 3, 16, vec![100; 96 * 64 * 3]).unwrap();
+    write_frame(&rec.join("g99.png"), &off).unwrap();
+    let out = glare(&[
+        "crosstalk-metric",
+        "--matrix",
+        &s(&t),
+        "--input",
+        &s(&rec),
+        "--light",
+        "green",
+        "--dark",
+        "100",
+        "--csv",
+        &s(&csv),
+        "--json",
+    ]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let last = &v["metric"]["frames"][12];
+    assert_eq!(last["name"], "g99");
+    assert!(last["raw_crosstalk"].is_null() && last["residual_crosstalk"].is_null());
+    assert_eq!(
+        v["metric"]["median_residual_crosstalk"].as_f64(),
+        Some(after)
+    );
+    let table = std::fs::read_to_string(&csv).unwrap();
+    assert!(table.lines().last().unwrap().ends_with(",0,,"), "{table}");
+    assert!(!table.contains("inf") && !table.contains("NaN"));
     let (_, err) = fails_with_2(&[
         "crosstalk-metric",
         "--matrix",

@@ -26,11 +26,11 @@ pub struct MetricFrame {
     pub saturated_pixels: u64,
     pub clipped: bool,
     /// Largest |mean| of the other channels over the mean of the light's brightest channel
-    /// (the crosstalk before correction).
-    pub raw_crosstalk: f64,
+    /// (the crosstalk before correction); `None` when that mean is ≤ 0 (the light was off).
+    pub raw_crosstalk: Option<f64>,
     /// Largest |mean| of the other lights over the mean of the active light after correction
-    /// (the residual crosstalk).
-    pub residual_crosstalk: f64,
+    /// (the residual crosstalk); `None` when that mean is ≤ 0.
+    pub residual_crosstalk: Option<f64>,
 }
 
 /// The metric over a recording.
@@ -73,10 +73,14 @@ impl CrosstalkMetric {
             for v in f.channel_means.iter().chain(&f.light_means) {
                 let _ = write!(s, ",{v:.4}");
             }
+            // an undefined ratio (the light was off) is an empty field
+            let ratio = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:.6}"));
             let _ = writeln!(
                 s,
-                ",{},{:.6},{:.6}",
-                f.saturated_pixels, f.raw_crosstalk, f.residual_crosstalk
+                ",{},{},{}",
+                f.saturated_pixels,
+                ratio(f.raw_crosstalk),
+                ratio(f.residual_crosstalk)
             );
         }
         s
@@ -228,33 +232,34 @@ pub fn crosstalk_metric_with_progress(
         channels: matrix.channels().to_vec(),
         lights: matrix.lights().to_vec(),
         clipped_frames: clipped.len(),
-        median_raw_crosstalk: median_of(clean.iter().map(|f| f.raw_crosstalk).collect()),
-        median_residual_crosstalk: median_of(clean.iter().map(|f| f.residual_crosstalk).collect()),
+        median_raw_crosstalk: median_of(clean.iter().filter_map(|f| f.raw_crosstalk).collect()),
+        median_residual_crosstalk: median_of(
+            clean.iter().filter_map(|f| f.residual_crosstalk).collect(),
+        ),
         max_residual_crosstalk: clean
             .iter()
-            .map(|f| f.residual_crosstalk)
+            .filter_map(|f| f.residual_crosstalk)
             .fold(None, |a: Option<f64>, v| Some(a.map_or(v, |a| a.max(v)))),
         median_residual_crosstalk_clipped: median_of(
-            clipped.iter().map(|f| f.residual_crosstalk).collect(),
+            clipped
+                .iter()
+                .filter_map(|f| f.residual_crosstalk)
+                .collect(),
         ),
         frames,
         failed,
     })
 }
 
-/// max_{j≠i} |v_j| / v_i (∞ when v_i ≤ 0).
-fn ratio(v: &[f64], i: usize) -> f64 {
+/// max_{j≠i} |v_j| / v_i (`None` when v_i ≤ 0).
+fn ratio(v: &[f64], i: usize) -> Option<f64> {
     let other = v
         .iter()
         .enumerate()
         .filter(|&(j, _)| j != i)
         .map(|(_, x)| x.abs())
         .fold(0.0, f64::max);
-    if v[i] > 0.0 {
-        other / v[i]
-    } else {
-        f64::INFINITY
-    }
+    (v[i] > 0.0).then(|| other / v[i])
 }
 
 fn median(mut v: Vec<f64>) -> Option<f64> {
@@ -345,11 +350,11 @@ pub fn crosstalk_ratio_figure(metric: &CrosstalkMetric) -> Figure {
     );
     fig.log_y = true;
     let color = name_color(&metric.light, 0);
-    let pts = |f: fn(&MetricFrame) -> f64| -> Vec<(f64, f64)> {
+    let pts = |f: fn(&MetricFrame) -> Option<f64>| -> Vec<(f64, f64)> {
         metric
             .frames
             .iter()
-            .map(|m| (m.index as f64, f(m)))
+            .filter_map(|m| f(m).map(|v| (m.index as f64, v)))
             .collect()
     };
     fig.series.push(Series::dashed(
@@ -367,6 +372,7 @@ pub fn crosstalk_ratio_figure(metric: &CrosstalkMetric) -> Figure {
         .frames
         .iter()
         .flat_map(|m| [m.raw_crosstalk, m.residual_crosstalk])
+        .flatten()
         .filter(|v| v.is_finite() && *v > 0.0);
     let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
     if lo <= hi {
