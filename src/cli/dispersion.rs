@@ -2,11 +2,12 @@
 //! an LED's band (paper section 4.3).
 
 use crate::cli::common::{self, MediumArgs, Timer};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::medium;
-use glare::spectrum::{self, DispersionReport, SpectralCurve};
-use glare::GlareError;
+use glare::report::dispersion::dispersion_table;
+use glare::scene::input;
+use glare::spectrum::{self, DispersionReport};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -39,7 +40,8 @@ pub struct DispersionArgs {
 
 pub fn run(args: DispersionArgs) -> Result<()> {
     let timer = Timer::start();
-    let (band, definition) = band(&args)?;
+    let peak_fwhm = args.peak.zip(args.fwhm);
+    let (band, definition) = input::led_band(peak_fwhm, args.spectrum.as_deref(), &args.band)?;
     let particle = medium::model_by_name(&args.medium.medium, args.medium.temperature)?;
     let surrounding = medium::model_by_name(&args.medium.surrounding, args.medium.temperature)?;
     let d = spectrum::band_dispersion(
@@ -52,55 +54,11 @@ pub fn run(args: DispersionArgs) -> Result<()> {
     let spectrum = args.spectrum.as_ref().map(|p| p.display().to_string());
     let r = DispersionReport::new(d, definition, spectrum, timer.elapsed_s());
     if args.json {
-        return common::print_json(&r);
+        // through a Value: `model` of the flattened dispersion is overwritten by the report's
+        // (printed directly it would appear twice) and the keys come out sorted
+        return common::print_json(&glare::report::json_value(&r, "dispersion")?);
     }
-    let d = &r.dispersion;
-    println!(
-        "band {:.2}–{:.2} nm ({}), {} in {}",
-        d.band_nm.0, d.band_nm.1, r.band_definition, args.medium.medium, args.medium.surrounding
-    );
-    println!(
-        "{:<26} {:>12} {:>12} {:>12}",
-        "quantity", "at λ_lo", "at λ_hi", "spread"
-    );
-    let row = |name: &str, s: &spectrum::Spread, digits: usize| {
-        println!(
-            "{:<26} {:>12.digits$} {:>12.digits$} {:>12.digits$}",
-            name, s.at_lo, s.at_hi, s.spread
-        );
-    };
-    row("n (particle)", &d.n_particle, 7);
-    row("n (surrounding)", &d.n_surrounding, 8);
-    row("m", &d.m, 7);
-    for rb in &d.rainbows_deg {
-        row(&format!("p = {} rainbow [°]", rb.p), &rb.theta_deg, 4);
-    }
-    row("p = 1 edge ray [°]", &d.edge_ray_p1_deg, 4);
-    if let Some(o) = &d.optimal_azimuth_deg {
-        row("optimal azimuth [°]", o, 4);
-    }
-    println!(
-        "p = 1 maximum angular dispersion: {:.4}° (at grazing angle τ = {:.2}°); paper bound < {}°: {}",
-        d.p1_max_angular_dispersion_deg,
-        d.p1_max_dispersion_tau_deg,
-        r.paper_bound_p1_deg,
-        if r.within_paper_bound { "yes" } else { "NO" }
-    );
-    println!("model: {}  ({:.3} s)", r.model, r.elapsed_s);
+    let (medium, surrounding) = (&args.medium.medium, &args.medium.surrounding);
+    print!("{}", dispersion_table(&r, medium, surrounding));
     Ok(())
-}
-
-fn band(args: &DispersionArgs) -> Result<((f64, f64), String)> {
-    if let (Some(peak), Some(fwhm)) = (args.peak, args.fwhm) {
-        return Ok(spectrum::peak_band(peak, fwhm)?);
-    }
-    let Some(path) = &args.spectrum else {
-        bail!(GlareError::invalid(
-            "--spectrum",
-            "(missing)",
-            "an LED spectrum CSV, or --peak with --fwhm"
-        ));
-    };
-    let curve = SpectralCurve::from_csv_file(path)?;
-    Ok(spectrum::spectrum_band(&curve, &args.band)?)
 }
