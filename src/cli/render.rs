@@ -6,10 +6,9 @@ use anyhow::{Context, Result};
 use clap::Args;
 use glare::render::{
     noise::SensorModel, render_sequence, FrameFormat, RenderSettings, Renderer, Schedule,
-    ScheduleValue,
+    ScheduleText,
 };
 use glare::scene::Scene;
-use glare::GlareError;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -70,110 +69,56 @@ pub struct RenderArgs {
     pub json: bool,
 }
 
-/// `NAME=V,…` or a bare `V` (applied to `*`, every lateral light).
-fn per_light(field: &str, text: &str) -> Result<Vec<(String, ScheduleValue)>> {
-    text.split(',')
-        .map(|part| match part.split_once('=') {
-            Some((name, v)) => Ok((name.trim().to_string(), ScheduleValue::parse(field, v)?)),
-            None => Ok(("*".to_string(), ScheduleValue::parse(field, part)?)),
-        })
-        .collect()
-}
-
 pub fn run(args: RenderArgs) -> Result<()> {
     let timer = Timer::start();
     let scene = load_scene(args.scene.as_deref())?;
     let format = FrameFormat::parse("--format", &args.format)?;
-    let value = |field: &str, t: &Option<String>| -> Result<Option<ScheduleValue>> {
-        Ok(t.as_deref()
-            .map(|t| ScheduleValue::parse(field, t))
-            .transpose()?)
+    let text = ScheduleText {
+        aspect: args.aspect.as_deref(),
+        rotation_deg: args.rotation_deg.as_deref(),
+        diameter_mm: args.diameter_mm.as_deref(),
+        azimuth_deg: args.azimuth_deg.as_deref(),
+        elevation_deg: args.elevation_deg.as_deref(),
     };
-    let schedule = Schedule {
-        frames: args.frames,
-        aspect: value("--aspect", &args.aspect)?,
-        rotation_deg: value("--rotation-deg", &args.rotation_deg)?,
-        diameter_mm: value("--diameter-mm", &args.diameter_mm)?,
-        azimuth_deg: match &args.azimuth_deg {
-            Some(t) => per_light("--azimuth-deg", t)?,
-            None => Vec::new(),
-        },
-        elevation_deg: match &args.elevation_deg {
-            Some(t) => per_light("--elevation-deg", t)?,
-            None => Vec::new(),
-        },
-    };
-    if args.frames == 0 {
-        return Err(GlareError::invalid("--frames", 0, "at least 1 frame").into());
-    }
+    let schedule = Schedule::parse(args.frames, &text)?;
     let frames = schedule.frames(&scene)?;
+    let noise = !args.no_noise;
     let mut settings = RenderSettings {
         sensor: SensorModel {
             full_well_e: args.full_well_e,
-            read_noise_e: if args.no_noise {
-                0.0
-            } else {
-                args.read_noise_e
-            },
+            read_noise_e: if noise { args.read_noise_e } else { 0.0 },
             adc_bits: args.adc_bits,
             black_level: 0.0,
-            shot_noise: !args.no_noise,
+            shot_noise: noise,
         },
         backlight_level: args.exposure,
         seed: args.seed,
         ..RenderSettings::default()
     };
-    for (name, v) in per_light("--irradiance", &args.irradiance)? {
-        let v = v.at(0, 1);
-        if name == "*" {
-            settings.lateral_irradiance = v;
-        } else {
-            settings.irradiance.push((name, v));
-        }
-    }
+    settings.set_irradiance(&args.irradiance)?;
     let renderer = Renderer::new(&scene, &settings)?;
     let bar = progress_bar(frames.len() as u64, "rendering");
     let report = render_sequence(&renderer, &frames, &args.out, format, args.resume, &|| {
         bar.inc(1)
     })?;
     bar.finish_and_clear();
-    let summary = json!({
-        "out": args.out,
-        "frames": report.frames,
-        "rendered": report.rendered,
-        "skipped": report.skipped,
-        "scene": scene.name,
-        "settings": settings,
-        "schedule": schedule,
-        "lights": renderer.light_names(),
-        "transfer_matrix": renderer.transfer_matrix().to_json(),
-        "elapsed_s": timer.elapsed_s(),
-    });
     if args.json {
-        common::print_json(&summary)?;
-    } else {
-        for f in &report.frames {
-            let clip = if f.clipped_pixels.iter().any(|&c| c > 0) {
-                format!("  clipped px R/G/B {:?}", f.clipped_pixels)
-            } else {
-                String::new()
-            };
-            let how = if f.skipped { "kept" } else { "rendered" };
-            println!(
-                "{how:>8} {}  ({:.3} s){clip}",
-                f.file.display(),
-                f.elapsed_s
-            );
-        }
-        println!(
-            "{} frames ({} rendered, {} kept) in {} in {:.2} s",
-            report.frames.len(),
-            report.rendered,
-            report.skipped,
-            args.out.display(),
-            timer.elapsed_s()
-        );
+        return common::print_json(&json!({
+            "out": args.out, "frames": report.frames, "rendered": report.rendered,
+            "skipped": report.skipped, "scene": scene.name, "settings": settings,
+            "schedule": schedule, "lights": renderer.light_names(),
+            "transfer_matrix": renderer.transfer_matrix().to_json(),
+            "elapsed_s": timer.elapsed_s(),
+        }));
     }
+    for f in &report.frames {
+        let how = if f.skipped { "kept" } else { "rendered" };
+        let (file, t, clip) = (f.file.display(), f.elapsed_s, &f.clipped_pixels);
+        println!("{how:>8} {file}  ({t:.3} s)  clipped px R/G/B {clip:?}");
+    }
+    let (n, r, k) = (report.frames.len(), report.rendered, report.skipped);
+    let (out, t) = (args.out.display(), timer.elapsed_s());
+    println!("{n} frames ({r} rendered, {k} kept) in {out} in {t:.2} s");
     Ok(())
 }
 

@@ -68,10 +68,25 @@ pub fn render_backlight(
     let band = 3.0 * mm_per_px;
     let width = raster.width as usize;
     let edge = |d: f64| coherent_edge(d, setup.na, setup.lambda_mm);
+    // the silhouette lies inside the drop's extent across the beam magnified by l/(l − R) (a
+    // tangent point at most R nearer the pinhole), grown by the edge band: outside it only the
+    // substrate's edge is evaluated
+    let [y_lo, y_hi, z_lo, z_hi] = body.cross_extent_mm();
+    let reach = y_hi.max(-y_lo).max(z_hi).max(-z_lo);
+    let grow = camera.distance_mm / (camera.distance_mm - reach).max(1e-9);
+    let pad = band + 2.0 * mm_per_px;
+    let (y_lo, y_hi) = (y_lo * grow - pad, y_hi * grow + pad);
+    let (z_lo, z_hi) = (z_lo.min(0.0) * grow - pad, z_hi * grow + pad);
     // signed distances (mm, > 0 on the lit side) from the drop's and the substrate's edges
     let dist = |y: f64, z: f64| {
         let s = substrate.map_or(f64::INFINITY, |zs| z - zs);
-        (sil.signed_distance(y, z), s)
+        let inside_box = y > y_lo && y < y_hi && z > z_lo && z < z_hi;
+        let d = if inside_box {
+            sil.signed_distance(y, z)
+        } else {
+            f64::INFINITY
+        };
+        (d, s)
     };
     plane
         .par_chunks_mut(width)
@@ -93,8 +108,8 @@ pub fn render_backlight(
                             let dy = ((i as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
                             let dz = ((j as f64 + 0.5) / n as f64 - 0.5) * mm_per_px;
                             let (d, s) = dist(y + dy, z + dz);
-                            let sub = if s.is_finite() { edge(s) } else { 1.0 };
-                            sum += edge(d) * sub;
+                            let lit = |d: f64| if d.is_finite() { edge(d) } else { 1.0 };
+                            sum += lit(d) * lit(s);
                         }
                     }
                     (sum / (n * n) as f64) as f32

@@ -9,7 +9,7 @@ use super::lateral::{
 };
 use super::noise::{Rng, SensorModel};
 use super::optics::{CrossProfile, LineSpread};
-use super::schedule::FrameParams;
+use super::schedule::{FrameParams, ScheduleValue};
 use super::truth::{FrameTruth, TruthContour, TruthGlarePoint};
 use super::Raster;
 use crate::ellipsoid::{EllipsoidRig, EllipsoidShape, ForwardOptions};
@@ -63,6 +63,19 @@ impl Default for RenderSettings {
 }
 
 impl RenderSettings {
+    /// Sets the lateral lights' irradiance from `V` (every light) or `NAME=V,…` (`--irradiance`).
+    pub fn set_irradiance(&mut self, text: &str) -> Result<()> {
+        for (name, v) in ScheduleValue::parse_per_light("--irradiance", text)? {
+            let v = v.at(0, 1);
+            if name == "*" {
+                self.lateral_irradiance = v;
+            } else {
+                self.irradiance.push((name, v));
+            }
+        }
+        Ok(())
+    }
+
     pub fn validate(&self) -> Result<()> {
         self.sensor.validate()?;
         require_in_range("backlight_level", self.backlight_level, 1e-6, 100.0)?;

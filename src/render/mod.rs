@@ -38,7 +38,7 @@ mod truth;
 
 pub use colour::{light_names, scene_transfer_matrix, CAMERA_CSV, LENS_CSV};
 pub use frame::{frame_stem, render_frame, RenderSettings, RenderedFrame, Renderer};
-pub use schedule::{FrameParams, Schedule, ScheduleValue};
+pub use schedule::{FrameParams, Schedule, ScheduleText, ScheduleValue};
 pub use sequence::{render_sequence, FrameFormat, FrameOutcome, SequenceReport};
 pub use truth::{FrameTruth, TruthGlarePoint};
 

@@ -28,6 +28,34 @@ pub struct Rng {
     s: [u64; 4],
     /// A spare standard normal from the polar method.
     spare: Option<f64>,
+    /// PTRS constants of the last Poisson mean (neighbouring pixels of a clear background
+    /// share it).
+    ptrs: Option<Ptrs>,
+}
+
+/// The constants of Hörmann's PTRS for one mean μ ≥ 10.
+#[derive(Debug, Clone, Copy)]
+struct Ptrs {
+    mu: f64,
+    a: f64,
+    b: f64,
+    vr: f64,
+    log_mu: f64,
+    ln_inv_alpha: f64,
+}
+
+impl Ptrs {
+    fn new(mu: f64) -> Self {
+        let b = 0.931 + 2.53 * mu.sqrt();
+        Ptrs {
+            mu,
+            a: -0.059 + 0.02483 * b,
+            b,
+            vr: 0.9277 - 3.6224 / (b - 2.0),
+            log_mu: mu.ln(),
+            ln_inv_alpha: (1.1239 + 1.1328 / (b - 3.4)).ln(),
+        }
+    }
 }
 
 impl Rng {
@@ -43,6 +71,7 @@ impl Rng {
         Rng {
             s: [sm.next_u64(), sm.next_u64(), sm.next_u64(), sm.next_u64()],
             spare: None,
+            ptrs: None,
         }
     }
 
@@ -97,12 +126,22 @@ impl Rng {
             }
             return k;
         }
-        let smu = mu.sqrt();
-        let b = 0.931 + 2.53 * smu;
-        let a = -0.059 + 0.02483 * b;
-        let inv_alpha = 1.1239 + 1.1328 / (b - 3.4);
-        let vr = 0.9277 - 3.6224 / (b - 2.0);
-        let log_mu = mu.ln();
+        let c = match self.ptrs {
+            Some(c) if c.mu == mu => c,
+            _ => {
+                let c = Ptrs::new(mu);
+                self.ptrs = Some(c);
+                c
+            }
+        };
+        let Ptrs {
+            a,
+            b,
+            vr,
+            log_mu,
+            ln_inv_alpha,
+            ..
+        } = c;
         loop {
             let u = self.uniform() - 0.5;
             let v = self.uniform();
@@ -114,7 +153,7 @@ impl Rng {
             if k < 0.0 || (us < 0.013 && v > us) {
                 continue;
             }
-            if v.ln() + inv_alpha.ln() - (a / (us * us) + b).ln()
+            if v.ln() + ln_inv_alpha - (a / (us * us) + b).ln()
                 <= -mu + k * log_mu - ln_factorial(k)
             {
                 return k;
@@ -141,6 +180,10 @@ pub fn ln_factorial(k: f64) -> f64 {
         + 0.5 * (2.0 * std::f64::consts::PI).ln()
         + inv * (1.0 / 12.0 - inv2 * (1.0 / 360.0 - inv2 * (1.0 / 1260.0 - inv2 / 1680.0)))
 }
+
+/// Mean signal (electrons) from which shot noise is drawn as a normal instead of a Poisson
+/// variate.
+pub const GAUSSIAN_SHOT_E: f64 = 1000.0;
 
 /// The sensor: electrons → counts.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -195,10 +238,20 @@ impl SensorModel {
     /// 0…65535, as cameras store 12-bit data in 16-bit files). Saturation: the well holds at
     /// most `full_well_e`; the ADC clips to its range.
     pub fn sample(&self, mean_e: f64, rng: &mut Rng) -> u16 {
-        let mut e = if self.shot_noise {
-            rng.poisson(mean_e.max(0.0))
+        let mean_e = mean_e.max(0.0);
+        let mut e = if self.shot_noise && mean_e < GAUSSIAN_SHOT_E {
+            rng.poisson(mean_e)
+        } else if self.shot_noise {
+            // shot and read noise in one normal draw: Poisson(μ) ≈ N(μ, μ) for μ ≥ 1000 e⁻
+            // (skewness 1/√μ ≤ 0.03, far below one ADC count of difference)
+            let sd = (mean_e + self.read_noise_e * self.read_noise_e).sqrt();
+            let e = mean_e + sd * rng.normal();
+            if e >= self.full_well_e {
+                return u16::MAX;
+            }
+            return self.quantise(e);
         } else {
-            mean_e.max(0.0)
+            mean_e
         };
         // a full well reads full scale (the ADC's range ends at the full well), whatever the
         // read noise: clipped pixels have one stored value, as in the paper's Fig. 7
@@ -208,11 +261,16 @@ impl SensorModel {
         if self.read_noise_e > 0.0 {
             e += self.read_noise_e * rng.normal();
         }
+        self.quantise(e)
+    }
+
+    /// Electrons (after noise) → ADC count, stored scaled to 16 bits.
+    fn quantise(&self, e: f64) -> u16 {
         let max = self.max_adc() as f64;
-        let counts = (e / self.gain_e_per_count() + self.black_level)
-            .round()
-            .clamp(0.0, max);
-        (counts * 65535.0 / max).round() as u16
+        // non-negative after the clamp: rounding by truncation of x + ½ (no libm call)
+        let counts =
+            ((e / self.gain_e_per_count() + self.black_level).clamp(0.0, max) + 0.5) as u64 as f64;
+        (counts * 65535.0 / max + 0.5) as u16
     }
 
     /// The stored 16-bit value of a saturated pixel.
@@ -305,16 +363,18 @@ mod tests {
         // half the full well → half the 12-bit range, stored ×65535/4095
         let v = quiet.sample(8000.0, &mut rng);
         assert!((v as f64 - 32767.5).abs() < 17.0, "{v}");
-        // shot + read noise variance in electrons
-        let mean = 4000.0;
-        let s: Vec<f64> = (0..100_000)
-            .map(|_| sensor.sample(mean, &mut rng) as f64 * sensor.full_well_e / 65535.0)
-            .collect();
-        let (m, v) = moments(&s);
-        let q = sensor.gain_e_per_count();
-        let expect = mean + sensor.read_noise_e.powi(2) + q * q / 12.0;
-        assert!((m - mean).abs() < 2.0, "{m}");
-        assert!((v / expect - 1.0).abs() < 0.03, "{v} vs {expect}");
+        // shot + read noise variance in electrons, below (Poisson) and above (normal) the
+        // switch at GAUSSIAN_SHOT_E
+        for mean in [400.0, 4000.0] {
+            let s: Vec<f64> = (0..100_000)
+                .map(|_| sensor.sample(mean, &mut rng) as f64 * sensor.full_well_e / 65535.0)
+                .collect();
+            let (m, v) = moments(&s);
+            let q = sensor.gain_e_per_count();
+            let expect = mean + sensor.read_noise_e.powi(2) + q * q / 12.0;
+            assert!((m - mean).abs() < 2.0, "{m}");
+            assert!((v / expect - 1.0).abs() < 0.03, "{v} vs {expect}");
+        }
         assert!(SensorModel {
             adc_bits: 20,
             ..sensor

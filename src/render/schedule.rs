@@ -98,6 +98,29 @@ impl ScheduleValue {
     }
 }
 
+impl ScheduleValue {
+    /// `NAME=V,…` or a bare `V` (for `*`, every lateral light), each `V` as in
+    /// [`ScheduleValue::parse`].
+    pub fn parse_per_light(field: &str, text: &str) -> Result<Vec<(String, ScheduleValue)>> {
+        text.split(',')
+            .map(|part| match part.split_once('=') {
+                Some((name, v)) => Ok((name.trim().to_string(), Self::parse(field, v)?)),
+                None => Ok(("*".to_string(), Self::parse(field, part)?)),
+            })
+            .collect()
+    }
+}
+
+/// A schedule as the command line spells it (`--aspect 1:1.5`, `--azimuth-deg red=95:105`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ScheduleText<'a> {
+    pub aspect: Option<&'a str>,
+    pub rotation_deg: Option<&'a str>,
+    pub diameter_mm: Option<&'a str>,
+    pub azimuth_deg: Option<&'a str>,
+    pub elevation_deg: Option<&'a str>,
+}
+
 /// The schedule of a sequence: unset entries keep the scene's value (a sphere, φ = 0).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Schedule {
@@ -115,6 +138,26 @@ pub struct Schedule {
 pub const MAX_FRAMES: usize = 100_000;
 
 impl Schedule {
+    /// A schedule of `frames` frames from its text; errors name the options (`--aspect`, …).
+    pub fn parse(frames: usize, text: &ScheduleText) -> Result<Self> {
+        if frames == 0 {
+            return Err(GlareError::invalid("--frames", 0, "at least 1 frame"));
+        }
+        let one =
+            |field: &str, t: Option<&str>| t.map(|t| ScheduleValue::parse(field, t)).transpose();
+        let each = |field: &str, t: Option<&str>| {
+            t.map_or(Ok(Vec::new()), |t| ScheduleValue::parse_per_light(field, t))
+        };
+        Ok(Schedule {
+            frames,
+            aspect: one("--aspect", text.aspect)?,
+            rotation_deg: one("--rotation-deg", text.rotation_deg)?,
+            diameter_mm: one("--diameter-mm", text.diameter_mm)?,
+            azimuth_deg: each("--azimuth-deg", text.azimuth_deg)?,
+            elevation_deg: each("--elevation-deg", text.elevation_deg)?,
+        })
+    }
+
     /// The parameters of every frame; errors name the option and the frame.
     pub fn frames(&self, scene: &Scene) -> Result<Vec<FrameParams>> {
         let n = self.frames.max(1);
