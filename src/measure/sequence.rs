@@ -386,15 +386,30 @@ fn figures(
     )];
     fig.series.retain(|s| !s.points.is_empty());
     fig.series.extend(truth_series(0, plot::Rgb(200, 120, 0)));
+    // at least ±0.01 around the values, so that the ticks are readable
+    let ys = fig.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
+    let (lo, hi) = ys.fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(y), b.max(y)));
+    if lo <= hi {
+        let (mid, half) = (0.5 * (lo + hi), (0.5 * (hi - lo)).max(0.01) * 1.2);
+        fig.y_range = Some((mid - half, mid + half));
+    }
     out.push(("aspect.png".to_string(), fig));
     let mut fig = Figure::new(
         "Rotation φ from the ellipsoid inverse",
         "frame",
         "φ, degrees",
     );
+    // φ is defined modulo 180°: shown on the branch nearest the truth where there is one
+    let phi: Vec<(f64, f64)> = pts(&|s| s.rotation_deg)
+        .into_iter()
+        .map(|(k, p)| match truth.get(k as usize).copied().flatten() {
+            Some((_, t)) => (k, p + 180.0 * ((t - p) / 180.0).round()),
+            None => (k, p),
+        })
+        .collect();
     fig.series = vec![Series::points(
-        "φ measured",
-        pts(&|s| s.rotation_deg),
+        "φ measured (mod 180°)",
+        phi,
         plot::Rgb(120, 40, 160),
     )];
     fig.series.retain(|s| !s.points.is_empty());
