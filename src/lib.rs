@@ -15,6 +15,8 @@
 //! files, prints, or knows about the command line.
 
 pub mod error;
+#[doc(hidden)]
+pub mod fuzz_check;
 pub mod simd;
 pub mod units;
 
@@ -30,6 +32,7 @@ pub mod measure;
 pub mod medium;
 pub mod mie;
 pub mod plot;
+pub mod progress;
 pub mod render;
 pub mod report;
 pub mod rig;
