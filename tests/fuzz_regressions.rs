@@ -5,7 +5,10 @@
 
 use std::path::Path;
 
-fn replay(kind: &str, check: fn(&str) -> glare::Result<()>) -> usize {
+/// One of `glare::fuzz_check`'s checks.
+type Check = fn(&str) -> glare::Result<()>;
+
+fn replay(kind: &str, check: Check) -> usize {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/fuzz-regressions")
         .join(kind);
@@ -60,7 +63,7 @@ fn the_committed_files_pass_the_fuzz_checks() {
 #[ignore = "needs a local fuzz/corpus (docs/FUZZING.md)"]
 fn corpus_depth() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus");
-    let checks: [(&str, fn(&str) -> glare::Result<()>); 3] = [
+    let checks: [(&str, Check); 3] = [
         ("scene", glare::fuzz_check::scene),
         ("study", glare::fuzz_check::study),
         ("sweep", glare::fuzz_check::sweep),
