@@ -117,6 +117,41 @@ pub fn active() -> Isa {
     selection().unwrap_or_else(|_| detected())
 }
 
+/// Whether the scalar hot loops (Riccati–Bessel sweeps, coefficient loops) run compiled with
+/// FMA: `f64::mul_add` (the double-double products) is then one instruction instead of a libm
+/// call. Follows [`active`], so `GLARE_SIMD=portable` measures the portable form.
+#[inline]
+pub(crate) fn has_fma() -> bool {
+    active() != Isa::Portable
+}
+
+/// `fma_dispatch!(fn name<S: Bound>(args…) -> R => body);` defines `name`, which calls
+/// `body(args…)` (an `#[inline(always)]` function) through a copy compiled with
+/// `#[target_feature(enable = "fma")]` when [`has_fma`], and as is otherwise. One generic
+/// parameter at most. The same results either way: Rust never contracts `a * b + c` into an
+/// FMA, only `mul_add` becomes one.
+macro_rules! fma_dispatch {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident $(<$g:ident: $bound:path>)?
+        ($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $body:path) => {
+        $(#[$attr])*
+        $vis fn $name$(<$g: $bound>)?($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "fma")]
+                unsafe fn fused$(<$g: $bound>)?($($arg: $ty),*) $(-> $ret)? {
+                    $body($($arg),*)
+                }
+                if $crate::simd::has_fma() {
+                    // SAFETY: FMA support was detected at run time (`has_fma`).
+                    return unsafe { fused($($arg),*) };
+                }
+            }
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use fma_dispatch;
+
 /// A measured FMA peak of this CPU for one instruction set.
 #[derive(Clone, Copy, Debug, serde::Serialize)]
 pub struct FmaPeak {

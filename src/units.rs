@@ -16,6 +16,20 @@ pub fn deg_to_rad(deg: f64) -> f64 {
     deg * PI / 180.0
 }
 
+/// μ = cos θ for θ in degrees, reduced to |argument| ≤ 45° first (90 − θ and 180 − θ are exact in
+/// floating point there), so the rounding of θ·π/180 moves the angle by at most ε·45°. The Mie
+/// and Debye amplitudes both form μ here, so Σ Debye components = Mie S to rounding.
+#[inline]
+pub fn cosine_deg(theta_deg: f64) -> f64 {
+    if theta_deg <= 45.0 {
+        deg_to_rad(theta_deg).cos()
+    } else if theta_deg <= 135.0 {
+        deg_to_rad(90.0 - theta_deg).sin()
+    } else {
+        -deg_to_rad(180.0 - theta_deg).cos()
+    }
+}
+
 /// Radians → degrees.
 #[inline]
 pub fn rad_to_deg(rad: f64) -> f64 {

@@ -53,8 +53,17 @@ pub struct InterfaceCoefficients {
     pub transmitted_all: Complex64,
 }
 
-/// Interface coefficients for n = 1..=terms, (TM / a_n, TE / b_n).
-pub(crate) fn interface_coefficients(
+crate::simd::fma_dispatch! {
+    /// Interface coefficients for n = 1..=terms, (TM / a_n, TE / b_n).
+    pub(crate) fn interface_coefficients(
+        x: f64,
+        m: Complex64,
+        terms: usize,
+    ) -> (Vec<InterfaceCoefficients>, Vec<InterfaceCoefficients>) => interface_coefficients_body
+}
+
+#[inline(always)]
+fn interface_coefficients_body(
     x: f64,
     m: Complex64,
     terms: usize,

@@ -45,7 +45,7 @@ use crate::mie::kernel::{self, Form, Weight, WeightTable};
 
 use crate::error::{GlareError, Result};
 use crate::mie;
-use crate::units::deg_to_rad;
+use crate::units::cosine_deg;
 use num_complex::Complex64;
 
 /// Highest Debye order accepted by the per-order functions.
@@ -301,19 +301,6 @@ fn remainder_value(listed: &[bool], c: &InterfaceCoefficients) -> Complex64 {
         power *= c.r11;
     }
     sum - 0.5 * c.t21t12 * transmitted
-}
-
-/// μ = cos θ for θ in degrees, as the mie module forms it (so Σ components = Mie S to rounding):
-/// reduced to |argument| ≤ 45° first (90 − θ and 180 − θ are exact there), so the rounding of
-/// θ·π/180 moves the angle by at most ε·45°.
-fn cosine_deg(theta_deg: f64) -> f64 {
-    if theta_deg <= 45.0 {
-        deg_to_rad(theta_deg).cos()
-    } else if theta_deg <= 135.0 {
-        deg_to_rad(90.0 - theta_deg).sin()
-    } else {
-        -deg_to_rad(180.0 - theta_deg).cos()
-    }
 }
 
 fn check_components(components: &[Component]) -> Result<()> {

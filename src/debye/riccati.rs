@@ -2,61 +2,9 @@
 
 use num_complex::Complex64;
 
-/// 1/z to about twice double precision, so that n/z = n·hi + n·lo carries no systematic error.
-///
-/// A recurrence over N steps of the oscillating region (n < |z|) is neutrally stable: it keeps the
-/// phase it is given. A plain `n / z` rounds 1/z the same way at every step, which is a shift of z
-/// itself by ~ε|z| and drifts the phase of ψ_n by ε|z| radians: D_0(13317) from a plain downward
-/// recurrence with n·(1/z) is off by 3e-12 relative (against cot z). With a double-double 1/z
-/// and a single rounding of k/z the per-step errors are independent and add like √N ε.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Reciprocal {
-    hi: Complex64,
-    lo: Complex64,
-}
-
-impl Reciprocal {
-    pub(crate) fn new(z: Complex64) -> Self {
-        let (a, b) = (z.re, z.im);
-        // q = a² + b² as an unevaluated sum q_hi + q_lo (Dekker/Knuth two-product and two-sum).
-        let (p1, p2) = (a * a, b * b);
-        let (e1, e2) = (a.mul_add(a, -p1), b.mul_add(b, -p2));
-        let q_hi = p1 + p2;
-        let bb = q_hi - p1;
-        let sum_err = (p1 - (q_hi - bb)) + (p2 - bb);
-        let q_lo = e1 + e2 + sum_err;
-        let div = |num: f64| {
-            let hi = num / q_hi;
-            let lo = ((-hi).mul_add(q_hi, num) - hi * q_lo) / q_hi;
-            (hi, lo)
-        };
-        let (re_hi, re_lo) = div(a);
-        let (im_hi, im_lo) = div(-b);
-        Reciprocal {
-            hi: Complex64::new(re_hi, im_hi),
-            lo: Complex64::new(re_lo, im_lo),
-        }
-    }
-
-    /// 1/(z_hi + z_lo) for a z given as an unevaluated sum (|z_lo| ≲ ε|z_hi|): first order in
-    /// z_lo/z_hi is exact to the precision kept.
-    pub(crate) fn new_dd(z_hi: Complex64, z_lo: Complex64) -> Self {
-        let mut r = Reciprocal::new(z_hi);
-        r.lo -= r.hi * r.hi * z_lo;
-        r
-    }
-
-    /// k/z for an integer-valued k, rounded once (two-product: k·hi's own rounding error is
-    /// recovered with an fma and added with k·lo, so there is no double rounding).
-    #[inline]
-    pub(crate) fn times(&self, k: f64) -> Complex64 {
-        let part = |hi: f64, lo: f64| {
-            let p = k * hi;
-            p + (k.mul_add(hi, -p) + k * lo)
-        };
-        Complex64::new(part(self.hi.re, self.lo.re), part(self.hi.im, self.lo.im))
-    }
-}
+/// The double-double 1/z of the crate (`mie::riccati`): n/z = n·hi + n·lo rounded once, so the
+/// long neutral recurrences carry no systematic phase drift.
+pub(crate) type Reciprocal = crate::mie::riccati::Recip<Complex64>;
 
 /// Smallest value used in place of an exact zero in a divisor (modified Lentz, Press et al. §5.2).
 const TINY: f64 = 1e-300;
@@ -64,6 +12,7 @@ const TINY: f64 = 1e-300;
 /// ψ_{n−1}/ψ_n = D_n + n/z as a continued fraction (from ψ_{n+1} = (2n+1)/z ψ_n − ψ_{n−1}):
 /// r_n = (2n+1)/z − 1/((2n+3)/z − 1/((2n+5)/z − …)), evaluated by modified Lentz.
 /// Used only where n > |z| + O(|z|^{1/3}), where it converges in a few dozen steps.
+#[inline(always)]
 fn psi_ratio_lentz(n: usize, inv_z: &Reciprocal) -> Complex64 {
     let b = |k: usize| inv_z.times((2 * (n + k) + 1) as f64);
     let mut f = b(0);
@@ -102,12 +51,18 @@ pub(crate) fn log_derivative_psi(z: Complex64, n_max: usize) -> Vec<Complex64> {
     log_derivative_psi_dd(z, &Reciprocal::new(z), n_max)
 }
 
-/// As [`log_derivative_psi`], for z = z_hi + z_lo known beyond double precision through `inv_z`.
-pub(crate) fn log_derivative_psi_dd(
-    z: Complex64,
-    inv_z: &Reciprocal,
-    n_max: usize,
-) -> Vec<Complex64> {
+crate::simd::fma_dispatch! {
+    /// As [`log_derivative_psi`], for z = z_hi + z_lo known beyond double precision through
+    /// `inv_z`.
+    pub(crate) fn log_derivative_psi_dd(
+        z: Complex64,
+        inv_z: &Reciprocal,
+        n_max: usize,
+    ) -> Vec<Complex64> => log_derivative_psi_dd_body
+}
+
+#[inline(always)]
+fn log_derivative_psi_dd_body(z: Complex64, inv_z: &Reciprocal, n_max: usize) -> Vec<Complex64> {
     let abs_z = z.norm();
     let start = n_max.max(abs_z.ceil() as usize) + 16 + (4.0 * abs_z.cbrt()).ceil() as usize;
     let mut d = psi_ratio_lentz(start, inv_z) - inv_z.times(start as f64);

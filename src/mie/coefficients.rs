@@ -1,9 +1,7 @@
 //! The external-field coefficients a_n, b_n (Bohren & Huffman (4.88)) and the number of terms.
 
 use super::efficiencies::{finish, Efficiencies};
-use super::riccati::{
-    has_fma, psi0_consistent, sweep, sweep_real, RecipComplex, RecipReal, CHI_LIMIT,
-};
+use super::riccati::{pair_sweep, psi0_consistent, Recip, Scalar, CHI_LIMIT};
 use crate::error::{GlareError, Result};
 use num_complex::Complex64;
 
@@ -446,15 +444,7 @@ fn coefficient_loop<S: TermSink>(
     BUFFERS.with(|cell| {
         let mut guard = cell.borrow_mut();
         let bufs = &mut *guard;
-        #[cfg(target_arch = "x86_64")]
-        let end = if has_fma() {
-            // SAFETY: FMA support was detected at run time.
-            unsafe { coefficient_loop_fma(x, m, n_max, min_terms, negligible, bufs, sink) }
-        } else {
-            coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let end = coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink);
+        let end = coefficient_loop_fused(x, m, n_max, min_terms, negligible, bufs, sink);
         // Keep at most ~6 MB per thread between calls (a sphere of x = 1e6 needs ~80 MB once).
         if n_max > RETAINED_TERMS {
             let history = std::mem::take(&mut bufs.history);
@@ -467,18 +457,17 @@ fn coefficient_loop<S: TermSink>(
     })
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn coefficient_loop_fma<S: TermSink>(
-    x: f64,
-    m: Complex64,
-    n_max: usize,
-    min_terms: usize,
-    negligible: f64,
-    bufs: &mut SweepBuffers,
-    sink: &mut S,
-) -> LoopEnd {
-    coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink)
+crate::simd::fma_dispatch! {
+    /// [`coefficient_loop_dispatch`] compiled with FMA where the CPU has it.
+    fn coefficient_loop_fused<S: TermSink>(
+        x: f64,
+        m: Complex64,
+        n_max: usize,
+        min_terms: usize,
+        negligible: f64,
+        bufs: &mut SweepBuffers,
+        sink: &mut S,
+    ) -> LoopEnd => coefficient_loop_dispatch
 }
 
 #[inline(always)]
@@ -517,22 +506,14 @@ fn complex_loop_body<S: TermSink>(
         &mut bufs.rho_z[..=n_max],
         &mut bufs.diff[..=n_max],
     );
-    sweep(x, Some(m), n_max, rho_x, rho_z, diff);
+    pair_sweep(x, m, n_max, rho_x, rho_z, diff);
     let mut end = LoopEnd {
         count: 0,
         rms_sq: 0.0,
         finite_check: 0.0,
         converged: false,
     };
-    let one = Complex64::new(1.0, 0.0);
-    let m_inv = m.inv();
-    let delta = (one - m) * m_inv; // 1/m − 1
-    let inv_m2_minus_1 = delta * (delta + 2.0); // 1/m² − 1
-    let m_minus_1 = m - one;
-    let m_minus_inv_m = m_minus_1 * (m + one) * m_inv; // m − 1/m = (m − 1)(m + 1)/m
-    let inv_z = RecipComplex::of_product(m, x).value(); // 1/(mx)
-    let inv_mz = RecipComplex::of_product(m * m, x).value(); // 1/(m² x)
-    let x_inv = RecipReal::new(x);
+    let c = Index::new(x, m);
     let neg_sq = negligible * negligible;
     // ψ_n by the ratios (see `riccati::psi_chi`), χ_n upward.
     let (sin_x, cos_x) = x.sin_cos();
@@ -546,29 +527,13 @@ fn complex_loop_body<S: TermSink>(
         }
         psi *= rho_x[n - 1];
         let nf = n as f64;
-        let n_x = x_inv.times(nf);
-        let n1_x = x_inv.times(nf + 1.0);
-        // Bohren & Huffman (4.88) with D_n(z) = (n+1)/z − ρ_n(z), ρ_n = ψ_{n+1}/ψ_n:
-        // U = D_n(mx)/m + n/x, V = m D_n(mx) + n/x, and with ψ_{n−1} = ψ_n (D_n(x) + n/x)
-        //   Uψ_n − ψ_{n−1} = ψ_n [D_n(mx)/m − D_n(x)] = ψ_n [(n+1)(1/m² − 1)/x + Δ_n − (1/m − 1)ρ_n(mx)]
-        //   Vψ_n − ψ_{n−1} = ψ_n [m D_n(mx) − D_n(x)] = ψ_n [Δ_n − (m − 1)ρ_n(mx)]
-        // (Δ_n = ρ_n(x) − ρ_n(mx)): the (n+1)/x terms that cancel at small x and the O(m − 1)
-        // differences near m = 1 are taken out analytically.
-        // ρ/m = ρ + (1/m − 1)ρ and mρ = ρ + (m − 1)ρ: two complex products per n.
-        let rho = rho_z[n];
-        let t_delta = delta * rho;
-        let t_m = m_minus_1 * rho;
-        let u = inv_mz * (nf + 1.0) - rho - t_delta + n_x;
-        let v = n_x + n1_x - rho - t_m;
-        let num_a = inv_m2_minus_1 * n1_x + diff[n] - t_delta;
-        let num_b = diff[n] - t_m;
-        let (a, abs_a, inv_den_a) = ratio_and_absorption(num_a * psi, u * chi - chi_prev);
-        let (b, abs_b, inv_den_b) = ratio_and_absorption(num_b * psi, v * chi - chi_prev);
+        let [num_a, den_a, num_b, den_b, d_mx] = c.parts(nf, rho_z[n], diff[n], psi, chi, chi_prev);
+        let (a, abs_a, inv_den_a) = ratio_and_absorption(num_a, den_a);
+        let (b, abs_b, inv_den_b) = ratio_and_absorption(num_b, den_b);
         // a_n − b_n without the cancellation of the difference (a ≈ b when m → 1):
         // A_b B_a − A_a B_b = (m − 1/m) D_n(mx) (ψ_{n−1}χ_n − ψ_nχ_{n−1}) and the Riccati–Bessel
         // Wronskian ψ_{n−1}χ_n − ψ_nχ_{n−1} = 1, so a_n − b_n = i (m − 1/m) D_n(mx)/(den_a den_b).
-        let d_mx = inv_z * (nf + 1.0) - rho;
-        let a_minus_b = Complex64::new(0.0, 1.0) * m_minus_inv_m * d_mx * inv_den_a * inv_den_b;
+        let a_minus_b = Complex64::new(0.0, 1.0) * c.m_minus_inv_m * d_mx * inv_den_a * inv_den_b;
         let (a2, b2) = (a.norm_sqr(), b.norm_sqr());
         let s = 2.0 * (a2 + b2);
         sink.push(n, a, b, abs_a, abs_b, a_minus_b, s);
@@ -580,49 +545,58 @@ fn complex_loop_body<S: TermSink>(
             end.converged = true;
             break;
         }
-        let chi_next = x_inv.times(2.0 * nf + 1.0) * chi - chi_prev;
+        let chi_next = c.x_inv.times(2.0 * nf + 1.0) * chi - chi_prev;
         chi_prev = chi;
         chi = chi_next;
     }
     end
 }
 
-/// Constants of the real-m algebra (see `real_loop_body`).
+/// Constants of the Bohren & Huffman algebra of both loops, for real (`T = f64`, the blocked
+/// loop) or complex m.
 #[derive(Clone, Copy)]
-struct RealIndex {
-    delta: f64,
-    inv_m2_minus_1: f64,
-    m_minus_1: f64,
-    m_minus_inv_m: f64,
-    inv_z: f64,
-    inv_mz: f64,
-    x_inv: RecipReal,
+struct Index<T> {
+    delta: T,
+    inv_m2_minus_1: T,
+    m_minus_1: T,
+    m_minus_inv_m: T,
+    inv_z: T,
+    inv_mz: T,
+    x_inv: Recip<f64>,
 }
 
-impl RealIndex {
-    fn new(x: f64, m: f64) -> RealIndex {
-        let delta = (1.0 - m) / m; // 1/m − 1
-        RealIndex {
+impl<T: Scalar> Index<T> {
+    fn new(x: f64, m: T) -> Index<T> {
+        let one = T::real(1.0);
+        let delta = (one - m) / m; // 1/m − 1
+        Index {
             delta,
             inv_m2_minus_1: delta * (delta + 2.0), // 1/m² − 1
-            m_minus_1: m - 1.0,
-            m_minus_inv_m: (m - 1.0) * (m + 1.0) / m, // m − 1/m
-            inv_z: RecipReal::of_product(m, x).value(), // 1/(mx)
-            inv_mz: RecipReal::of_product(m * m, x).value(), // 1/(m² x)
-            x_inv: RecipReal::new(x),
+            m_minus_1: m - one,
+            m_minus_inv_m: (m - one) * (m + one) / m, // m − 1/m
+            inv_z: Recip::of_product(m, x).value(),   // 1/(mx)
+            inv_mz: Recip::of_product(m * m, x).value(), // 1/(m² x)
+            x_inv: Recip::<f64>::new(x),
         }
     }
 
     /// The BH parts A_a, B_a, A_b, B_b (a_n = A_a/(A_a − iB_a), b_n likewise) and D_n(mx), from
-    /// ρ_n(mx), Δ_n, ψ_n, χ_n, χ_{n−1}: the algebra of `complex_loop_body` with real numbers.
+    /// ρ_n(mx), Δ_n, ψ_n, χ_n, χ_{n−1}. Bohren & Huffman (4.88) with D_n(z) = (n+1)/z − ρ_n(z),
+    /// ρ_n = ψ_{n+1}/ψ_n: U = D_n(mx)/m + n/x, V = m D_n(mx) + n/x, and with
+    /// ψ_{n−1} = ψ_n (D_n(x) + n/x)
+    ///   Uψ_n − ψ_{n−1} = ψ_n [D_n(mx)/m − D_n(x)] = ψ_n [(n+1)(1/m² − 1)/x + Δ_n − (1/m − 1)ρ_n(mx)]
+    ///   Vψ_n − ψ_{n−1} = ψ_n [m D_n(mx) − D_n(x)] = ψ_n [Δ_n − (m − 1)ρ_n(mx)]
+    /// (Δ_n = ρ_n(x) − ρ_n(mx)): the (n+1)/x terms that cancel at small x and the O(m − 1)
+    /// differences near m = 1 are taken out analytically. ρ/m = ρ + (1/m − 1)ρ and
+    /// mρ = ρ + (m − 1)ρ: two products per n.
     #[inline(always)]
-    fn parts(&self, nf: f64, rho: f64, diff: f64, psi: f64, chi: f64, chi_prev: f64) -> [f64; 5] {
+    fn parts(&self, nf: f64, rho: T, diff: T, psi: f64, chi: f64, chi_prev: f64) -> [T; 5] {
         let n_x = self.x_inv.times(nf);
         let n1_x = self.x_inv.times(nf + 1.0);
         let t_delta = self.delta * rho;
         let t_m = self.m_minus_1 * rho;
         let u = self.inv_mz * (nf + 1.0) - rho - t_delta + n_x;
-        let v = n_x + n1_x - rho - t_m;
+        let v = T::real(n_x + n1_x) - rho - t_m;
         let num_a = self.inv_m2_minus_1 * n1_x + diff - t_delta;
         let num_b = diff - t_m;
         let d_mx = self.inv_z * (nf + 1.0) - rho;
@@ -646,7 +620,7 @@ fn products_in_range(d2a: f64, d2b: f64) -> bool {
 /// a = A(A + iB)/(A² + B²); a − b = i(m − 1/m) D_n(mx) (A_a + iB_a)(A_b + iB_b)/(|den_a|²|den_b|²)
 /// (as in `complex_loop_body`).
 #[inline(always)]
-fn real_coefficients_fast(c: &RealIndex, p: [f64; 5]) -> [f64; 8] {
+fn real_coefficients_fast(c: &Index<f64>, p: [f64; 5]) -> [f64; 8] {
     let [a_a, b_a, a_b, b_b, d_mx] = p;
     let d2a = a_a * a_a + b_a * b_a;
     let d2b = a_b * a_b + b_b * b_b;
@@ -666,7 +640,7 @@ fn real_coefficients_fast(c: &RealIndex, p: [f64; 5]) -> [f64; 8] {
 }
 
 /// The same, scaled (rare: χ_n near its limit, or ψ_n near a zero).
-fn real_coefficients_scaled(c: &RealIndex, p: [f64; 5]) -> (Complex64, Complex64, Complex64) {
+fn real_coefficients_scaled(c: &Index<f64>, p: [f64; 5]) -> (Complex64, Complex64, Complex64) {
     let [a_a, b_a, a_b, b_b, d_mx] = p;
     let re = |v: f64| Complex64::new(v, 0.0);
     let (a, _, inv_den_a) = ratio_and_absorption(re(a_a), re(b_a));
@@ -706,8 +680,8 @@ fn real_loop_body<S: TermSink>(
         &mut bufs.rho_z_real[..=n_max],
         &mut bufs.diff_real[..=n_max],
     );
-    sweep_real(x, m, n_max, rho_x, rho_z, diff);
-    let c = RealIndex::new(x, m);
+    pair_sweep(x, m, n_max, rho_x, rho_z, diff);
+    let c = Index::new(x, m);
     let mut end = LoopEnd {
         count: 0,
         rms_sq: 0.0,

@@ -43,7 +43,7 @@ pub mod bench;
 mod coefficients;
 mod efficiencies;
 pub(crate) mod kernel;
-mod riccati;
+pub(crate) mod riccati;
 
 pub use amplitudes::{amplitude_sums, angular_functions, simd_kernel_name, FLOPS_PER_TERM_ANGLE};
 pub use coefficients::{
@@ -57,6 +57,7 @@ pub use riccati::{
 };
 
 use crate::error::{GlareError, Result};
+use crate::units::cosine_deg;
 use num_complex::Complex64;
 
 /// Amplitudes at a list of scattering angles.
@@ -91,24 +92,10 @@ pub fn check_angles(angles_deg: &[f64]) -> Result<()> {
     Ok(())
 }
 
-/// μ = cos θ for θ in degrees.
-/// Reduced to |argument| ≤ 45° first (90 − θ and 180 − θ are exact in floating point there), so
-/// the rounding of θ·π/180 moves the angle by at most ε·45°.
-fn cosine_deg(theta_deg: f64) -> f64 {
-    use crate::units::deg_to_rad;
-    if theta_deg <= 45.0 {
-        deg_to_rad(theta_deg).cos()
-    } else if theta_deg <= 135.0 {
-        deg_to_rad(90.0 - theta_deg).sin()
-    } else {
-        -deg_to_rad(180.0 - theta_deg).cos()
-    }
-}
-
 /// S1, S2 of a coefficient set at any list of angles (degrees, 0…180).
 pub fn amplitudes(c: &Coefficients, angles_deg: &[f64]) -> Result<Amplitudes> {
     check_angles(angles_deg)?;
-    let mu: Vec<f64> = angles_deg.iter().map(|&t| cosine_deg(t)).collect();
+    let mu: Vec<f64> = angles_deg.iter().copied().map(cosine_deg).collect();
     let sums = amplitudes::amplitude_sums_with_difference(c.a(), c.b(), c.a_minus_b(), &mu);
     let (mut s1, mut s2): (Vec<Complex64>, Vec<Complex64>) = sums.into_iter().unzip();
     // Exact backscatter from a_n − b_n: S1(π) = −S2(π) = Σ (2n+1)/2 (−1)^{n+1} (a_n − b_n)

@@ -2,6 +2,7 @@
 //! (Bohren & Huffman 1983, §4.8) and the logarithmic derivative D_n(z) = ψ_n'(z)/ψ_n(z).
 
 use num_complex::Complex64;
+use std::ops::{Add, Div, Mul, Sub};
 
 /// Start index of the downward recurrence for D_n(z) that gives full double precision for every
 /// n ≤ `n_max`.
@@ -17,49 +18,153 @@ pub fn downward_start(z_abs: f64, n_max: usize) -> usize {
     (base + 8.0 * z_abs.cbrt() + 20.0).ceil() as usize
 }
 
-/// 1/x as an unevaluated sum hi + lo (double-double), so (2n+1)/x = (2n+1)·hi + (2n+1)·lo is
-/// correct to rounding at every n. A plain rounded 1/x reused at every step is a systematic
-/// error: it computes the recurrence for x(1 + ε), which moves ψ_n's phase by ~xε (1e-12 at
-/// x = 1e4, and Q_back at m → 1 is 1e4 times more sensitive still).
-#[derive(Clone, Copy)]
-pub(crate) struct RecipReal {
-    hi: f64,
-    lo: f64,
+/// The number types of the sweep: f64 (real m, and the argument x) and Complex64 (complex m).
+/// Both instantiations of [`ratio_sweep`], [`pair_sweep`] and [`Recip`] compile to the code
+/// written out for each before (everything `#[inline(always)]`).
+pub(crate) trait Scalar:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Add<f64, Output = Self>
+    + Sub<f64, Output = Self>
+    + Mul<f64, Output = Self>
+    + Div<f64, Output = Self>
+{
+    fn real(v: f64) -> Self;
+    /// |z|.
+    fn modulus(self) -> f64;
+    /// 1/w with one division.
+    fn recip(self) -> Self;
+    /// 1/z as hi + lo, correct to about twice double precision.
+    fn recip_dd(self) -> (Self, Self);
+    /// self·b as p + e exactly, per component (FMA two-product).
+    fn two_prod(self, b: f64) -> (Self, Self);
+    /// w·hi + w·lo with one rounding per component (FMA).
+    fn fused_times(w: f64, hi: Self, lo: Self) -> Self;
 }
 
-impl RecipReal {
-    pub(crate) fn new(x: f64) -> Self {
-        let hi = 1.0 / x;
-        let lo = (-hi).mul_add(x, 1.0) / x; // exact residual by FMA
-        RecipReal { hi, lo }
+impl Scalar for f64 {
+    #[inline(always)]
+    fn real(v: f64) -> f64 {
+        v
     }
-    /// 1/(m x) from 1/m and 1/x, each double-double (the real form of
-    /// [`RecipComplex::of_product`]).
-    pub(crate) fn of_product(m: f64, x: f64) -> Self {
-        let rm = RecipReal::new(m);
-        let rx = RecipReal::new(x);
-        let (hi, e) = two_prod(rm.hi, rx.hi);
-        RecipReal {
+    #[inline(always)]
+    fn modulus(self) -> f64 {
+        self.abs()
+    }
+    #[inline(always)]
+    fn recip(self) -> f64 {
+        1.0 / self
+    }
+    #[inline(always)]
+    fn recip_dd(self) -> (f64, f64) {
+        let hi = 1.0 / self;
+        (hi, (-hi).mul_add(self, 1.0) / self) // exact residual by FMA
+    }
+    #[inline(always)]
+    fn two_prod(self, b: f64) -> (f64, f64) {
+        two_prod(self, b)
+    }
+    #[inline(always)]
+    fn fused_times(w: f64, hi: f64, lo: f64) -> f64 {
+        w.mul_add(hi, w * lo)
+    }
+}
+
+impl Scalar for Complex64 {
+    #[inline(always)]
+    fn real(v: f64) -> Complex64 {
+        Complex64::new(v, 0.0)
+    }
+    #[inline(always)]
+    fn modulus(self) -> f64 {
+        self.norm()
+    }
+    /// One division (num-complex's `inv` divides twice).
+    #[inline(always)]
+    fn recip(self) -> Complex64 {
+        let s = 1.0 / self.norm_sqr();
+        Complex64::new(self.re * s, -self.im * s)
+    }
+    fn recip_dd(self) -> (Complex64, Complex64) {
+        let z = self;
+        let hi = z.inv();
+        // residual r = 1 − z·hi, computed exactly up to the final additions
+        let (a, ea) = two_prod(z.re, hi.re);
+        let (b, eb) = two_prod(z.im, hi.im);
+        let (c, ec) = two_prod(z.re, hi.im);
+        let (d, ed) = two_prod(z.im, hi.re);
+        let (s, es) = two_sum(a, -b);
+        let r_re = (1.0 - s) - es - ea + eb;
+        let (t, et) = two_sum(c, d);
+        let r_im = -(t + et + ec + ed);
+        (hi, Complex64::new(r_re, r_im) * hi)
+    }
+    #[inline(always)]
+    fn two_prod(self, b: f64) -> (Complex64, Complex64) {
+        let (re, e_re) = two_prod(self.re, b);
+        let (im, e_im) = two_prod(self.im, b);
+        (Complex64::new(re, im), Complex64::new(e_re, e_im))
+    }
+    #[inline(always)]
+    fn fused_times(w: f64, hi: Complex64, lo: Complex64) -> Complex64 {
+        Complex64::new(w.mul_add(hi.re, w * lo.re), w.mul_add(hi.im, w * lo.im))
+    }
+}
+
+/// 1/z as an unevaluated sum hi + lo (double-double), so (2n+1)/z = (2n+1)·hi + (2n+1)·lo is
+/// correct to rounding at every n. The one reciprocal of the Mie and Debye recurrences.
+///
+/// Why: a recurrence over N steps of the oscillating region (n < |z|) is neutrally stable and
+/// keeps the phase it is given. A plain rounded 1/z reused at every step is a systematic error:
+/// it computes the recurrence for z(1 + ε), which moves ψ_n's phase by ~|z|ε (1e-12 at x = 1e4,
+/// 3e-12 in D_0(13317) against cot z, and Q_back at m → 1 is 1e4 times more sensitive still).
+/// With k/z rounded once the per-step errors are independent and add like √N ε.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Recip<T> {
+    hi: T,
+    lo: T,
+}
+
+impl<T: Scalar> Recip<T> {
+    pub(crate) fn new(z: T) -> Self {
+        let (hi, lo) = z.recip_dd();
+        Recip { hi, lo }
+    }
+
+    /// 1/(m x) from 1/m and 1/x, each double-double.
+    pub(crate) fn of_product(m: T, x: f64) -> Self {
+        let rm = Recip::new(m);
+        let rx = Recip::<f64>::new(x);
+        let (hi, e) = rm.hi.two_prod(rx.hi);
+        Recip {
             hi,
             lo: e + rm.hi * rx.lo + rm.lo * rx.hi,
         }
     }
-    pub(crate) fn value(self) -> f64 {
+
+    /// 1/(z_hi + z_lo) for a z given as an unevaluated sum (|z_lo| ≲ ε|z_hi|): first order in
+    /// z_lo/z_hi is exact to the precision kept.
+    pub(crate) fn new_dd(z_hi: T, z_lo: T) -> Self {
+        let r = Recip::new(z_hi);
+        Recip {
+            hi: r.hi,
+            lo: r.lo - r.hi * r.hi * z_lo,
+        }
+    }
+
+    /// w/z for an integer-valued w, rounded once (FMA). Hot loops are compiled with FMA
+    /// (`simd::fma_dispatch!`); elsewhere `mul_add` is a correct but slower libm call.
+    #[inline(always)]
+    pub(crate) fn times(self, w: f64) -> T {
+        T::fused_times(w, self.hi, self.lo)
+    }
+
+    pub(crate) fn value(self) -> T {
         self.hi + self.lo
     }
-    /// w/x for an integer-valued w, rounded once (FMA). Hot loops are compiled with FMA
-    /// enabled (see [`has_fma`]); elsewhere `mul_add` is a correct but slower libm call.
-    #[inline(always)]
-    pub(crate) fn times(self, w: f64) -> f64 {
-        w.mul_add(self.hi, w * self.lo)
-    }
-}
-
-/// 1/w with one division (num-complex's `inv` divides twice).
-#[inline(always)]
-pub(crate) fn recip(w: Complex64) -> Complex64 {
-    let s = 1.0 / w.norm_sqr();
-    Complex64::new(w.re * s, -w.im * s)
 }
 
 /// Error-free product: a·b = p + e exactly.
@@ -77,54 +182,6 @@ fn two_sum(a: f64, b: f64) -> (f64, f64) {
     (s, (a - (s - bb)) + (b - bb))
 }
 
-/// 1/z as hi + lo for complex z (see [`RecipReal`]).
-#[derive(Clone, Copy)]
-pub(crate) struct RecipComplex {
-    hi: Complex64,
-    lo: Complex64,
-}
-
-impl RecipComplex {
-    pub(crate) fn new(z: Complex64) -> Self {
-        let hi = z.inv();
-        // residual r = 1 − z·hi, computed exactly up to the final additions
-        let (a, ea) = two_prod(z.re, hi.re);
-        let (b, eb) = two_prod(z.im, hi.im);
-        let (c, ec) = two_prod(z.re, hi.im);
-        let (d, ed) = two_prod(z.im, hi.re);
-        let (s, es) = two_sum(a, -b);
-        let r_re = (1.0 - s) - es - ea + eb;
-        let (t, et) = two_sum(c, d);
-        let r_im = -(t + et + ec + ed);
-        RecipComplex {
-            hi,
-            lo: Complex64::new(r_re, r_im) * hi,
-        }
-    }
-    /// 1/(m x) from 1/m and 1/x, each double-double.
-    pub(crate) fn of_product(m: Complex64, x: f64) -> Self {
-        let rm = RecipComplex::new(m);
-        let rx = RecipReal::new(x);
-        let (hr, er) = two_prod(rm.hi.re, rx.hi);
-        let (hi_, ei) = two_prod(rm.hi.im, rx.hi);
-        let lo = Complex64::new(er, ei) + rm.hi * rx.lo + rm.lo * rx.hi;
-        RecipComplex {
-            hi: Complex64::new(hr, hi_),
-            lo,
-        }
-    }
-    #[inline(always)]
-    pub(crate) fn times(self, w: f64) -> Complex64 {
-        Complex64::new(
-            w.mul_add(self.hi.re, w * self.lo.re),
-            w.mul_add(self.hi.im, w * self.lo.im),
-        )
-    }
-    pub(crate) fn value(self) -> Complex64 {
-        self.hi + self.lo
-    }
-}
-
 /// D_n(z) for n = 0 … n_max (index n), from the ratios of [`psi_ratios`]:
 /// D_n = (n+1)/z − ψ_{n+1}/ψ_n (Bohren & Huffman (4.89) rewritten for the ratio).
 pub fn log_derivative(z: Complex64, n_max: usize) -> Vec<Complex64> {
@@ -137,7 +194,7 @@ pub fn log_derivative(z: Complex64, n_max: usize) -> Vec<Complex64> {
 #[doc(hidden)]
 pub fn log_derivative_from(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
     let rho = psi_ratios_from(z, n_max, start);
-    let z_inv = RecipComplex::new(z);
+    let z_inv = Recip::new(z);
     (0..=n_max)
         .map(|n| z_inv.times(n as f64 + 1.0) - rho[n])
         .collect()
@@ -155,42 +212,15 @@ pub fn psi_ratios(z: Complex64, n_max: usize) -> Vec<Complex64> {
 // Hidden for the reason of `log_derivative_from`.
 #[doc(hidden)]
 pub fn psi_ratios_from(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
-    #[cfg(target_arch = "x86_64")]
-    if has_fma() {
-        // SAFETY: FMA support was detected at run time.
-        return unsafe { psi_ratios_fma(z, n_max, start) };
-    }
-    psi_ratios_body(z, n_max, start)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn psi_ratios_fma(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
-    psi_ratios_body(z, n_max, start)
-}
-
-#[inline(always)]
-fn psi_ratios_body(z: Complex64, n_max: usize, start: usize) -> Vec<Complex64> {
-    let start = start.max(n_max + 1);
-    let z_inv = RecipComplex::new(z);
     let mut rho = vec![Complex64::new(0.0, 0.0); n_max + 1];
-    let mut r = z / (2.0 * start as f64 + 3.0);
-    for n in (1..=start).rev() {
-        // r holds ρ_n; compute ρ_{n−1}.
-        r = recip(z_inv.times(2.0 * n as f64 + 1.0) - r);
-        if n - 1 <= n_max {
-            rho[n - 1] = r;
-        }
-    }
+    ratio_sweep(z, n_max, start, &mut rho);
     rho
 }
 
 /// Ratios for a real argument: ρ_n(x) = ψ_{n+1}(x)/ψ_n(x), n = 0 … n_max, as in [`psi_ratios`].
 pub fn psi_ratios_real(x: f64, n_max: usize) -> Vec<f64> {
     let mut rho = vec![0.0; n_max + 1];
-    let mut rho_z = Vec::new();
-    let mut diff = Vec::new();
-    sweep(x, None, n_max, &mut rho, &mut rho_z, &mut diff);
+    ratio_sweep(x, n_max, downward_start(x, n_max), &mut rho);
     rho
 }
 
@@ -202,7 +232,7 @@ pub fn psi_ratio_difference(x: f64, m: Complex64, n_max: usize) -> Vec<Complex64
     let mut rho = vec![0.0; n_max + 1];
     let mut rho_z = vec![Complex64::new(0.0, 0.0); n_max + 1];
     let mut diff = vec![Complex64::new(0.0, 0.0); n_max + 1];
-    sweep(x, Some(m), n_max, &mut rho, &mut rho_z, &mut diff);
+    pair_sweep(x, m, n_max, &mut rho, &mut rho_z, &mut diff);
     diff
 }
 
@@ -210,151 +240,58 @@ pub fn psi_ratio_difference(x: f64, m: Complex64, n_max: usize) -> Vec<Complex64
 /// enough: the difference is O(1), and the small-x cancellation is handled by the caller).
 const NEAR_ONE: f64 = 0.25;
 
-/// One downward sweep for ρ_n(x), and with `m` also ρ_n(mx) and Δ_n = ρ_n(x) − ρ_n(mx), all
-/// from one start index above max(n_max, x, |mx|). Outputs have length n_max + 1.
-pub(crate) fn sweep(
-    x: f64,
-    m: Option<Complex64>,
-    n_max: usize,
-    rho_x: &mut [f64],
-    rho_z: &mut [Complex64],
-    diff: &mut [Complex64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if has_fma() {
-        // SAFETY: FMA support was detected at run time.
-        return unsafe { sweep_fma(x, m, n_max, rho_x, rho_z, diff) };
-    }
-    sweep_body(x, m, n_max, rho_x, rho_z, diff)
-}
-
-/// Whether the CPU has FMA: `mul_add` (used for the double-double products) is then one
-/// instruction instead of a libm call, and the hot loops are compiled for it.
-#[inline]
-pub(crate) fn has_fma() -> bool {
-    crate::simd::active() != crate::simd::Isa::Portable
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn sweep_fma(
-    x: f64,
-    m: Option<Complex64>,
-    n_max: usize,
-    rho_x: &mut [f64],
-    rho_z: &mut [Complex64],
-    diff: &mut [Complex64],
-) {
-    sweep_body(x, m, n_max, rho_x, rho_z, diff)
+crate::simd::fma_dispatch! {
+    /// ρ_n(z), n = 0 … n_max, into `rho` (length ≥ n_max + 1), by the downward recurrence of
+    /// [`psi_ratios`] from `start` (raised to n_max + 1).
+    pub(crate) fn ratio_sweep<T: Scalar>(z: T, n_max: usize, start: usize, rho: &mut [T])
+        => ratio_sweep_body
 }
 
 #[inline(always)]
-fn sweep_body(
-    x: f64,
-    m: Option<Complex64>,
-    n_max: usize,
-    rho_x: &mut [f64],
-    rho_z: &mut [Complex64],
-    diff: &mut [Complex64],
-) {
-    let z_abs = m.map_or(x, |m| m.norm() * x).max(x);
-    let start = downward_start(z_abs, n_max).max(n_max + 1);
-    let x_inv = RecipReal::new(x);
-    let denom = 2.0 * start as f64 + 3.0;
-    let mut r_x = x / denom;
-    match m {
-        None => {
-            for n in (1..=start).rev() {
-                r_x = 1.0 / (x_inv.times(2.0 * n as f64 + 1.0) - r_x);
-                if n - 1 <= n_max {
-                    rho_x[n - 1] = r_x;
-                }
-            }
-        }
-        Some(m) => {
-            let z = m * x;
-            let z_inv = RecipComplex::of_product(m, x);
-            let one = Complex64::new(1.0, 0.0);
-            let delta = (one - m) / m; // 1/m − 1
-            let mut r_z = z / denom;
-            if (m - one).norm() >= NEAR_ONE {
-                // Far from m = 1 the plain difference loses nothing. (A Miller form on
-                // unnormalised ψ, with a multiply–add chain instead of the division, was tried:
-                // no faster here and 10–25× less accurate at the resonant n ≈ x of x = 1e4.)
-                for n in (1..=start).rev() {
-                    let w = 2.0 * n as f64 + 1.0;
-                    r_x = 1.0 / (x_inv.times(w) - r_x);
-                    r_z = recip(z_inv.times(w) - r_z);
-                    if n - 1 <= n_max {
-                        rho_x[n - 1] = r_x;
-                        rho_z[n - 1] = r_z;
-                        diff[n - 1] = r_x - r_z;
-                    }
-                }
-                return;
-            }
-            let mut d = (one - m) * (x / denom);
-            for n in (1..=start).rev() {
-                let w = 2.0 * n as f64 + 1.0;
-                let w_x = x_inv.times(w);
-                r_x = 1.0 / (w_x - r_x);
-                r_z = recip(z_inv.times(w) - r_z);
-                d = (delta * w_x + d) * r_z * r_x;
-                if n - 1 <= n_max {
-                    rho_x[n - 1] = r_x;
-                    rho_z[n - 1] = r_z;
-                    diff[n - 1] = d;
-                }
-            }
-        }
+fn ratio_sweep_body<T: Scalar>(z: T, n_max: usize, start: usize, rho: &mut [T]) {
+    let start = start.max(n_max + 1);
+    let z_inv = Recip::new(z);
+    let rho = &mut rho[..=n_max];
+    let mut r = z / (2.0 * start as f64 + 3.0);
+    // r holds ρ_n; compute ρ_{n−1}. Above n_max only the ratio is carried (no stores).
+    for n in (n_max + 2..=start).rev() {
+        r = (z_inv.times(2.0 * n as f64 + 1.0) - r).recip();
+    }
+    for n in (1..=n_max + 1).rev() {
+        r = (z_inv.times(2.0 * n as f64 + 1.0) - r).recip();
+        rho[n - 1] = r;
     }
 }
 
-/// [`sweep`] for a real m > 0 (Im m = 0): ρ_n(mx) and Δ_n are then real, so the complex
-/// reciprocals become real divisions. Same start index, same double-double 1/x and 1/(mx) (the
-/// phase-drift argument of [`RecipReal`] holds for mx as for x), same Δ_n recurrence near m = 1.
-pub(crate) fn sweep_real(
-    x: f64,
-    m: f64,
-    n_max: usize,
-    rho_x: &mut [f64],
-    rho_z: &mut [f64],
-    diff: &mut [f64],
-) {
-    #[cfg(target_arch = "x86_64")]
-    if has_fma() {
-        // SAFETY: FMA support was detected at run time.
-        return unsafe { sweep_real_fma(x, m, n_max, rho_x, rho_z, diff) };
-    }
-    sweep_real_body(x, m, n_max, rho_x, rho_z, diff)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn sweep_real_fma(
-    x: f64,
-    m: f64,
-    n_max: usize,
-    rho_x: &mut [f64],
-    rho_z: &mut [f64],
-    diff: &mut [f64],
-) {
-    sweep_real_body(x, m, n_max, rho_x, rho_z, diff)
+crate::simd::fma_dispatch! {
+    /// One downward sweep for ρ_n(x), ρ_n(mx) and Δ_n = ρ_n(x) − ρ_n(mx), all from one start
+    /// index above max(n_max, x, |mx|), for real (`T = f64`: real divisions) or complex m. The
+    /// outputs have length ≥ n_max + 1. Same double-double 1/x and 1/(mx) (the phase-drift
+    /// argument of [`Recip`] holds for mx as for x); near m = 1 Δ_n by its own recurrence (see
+    /// [`psi_ratio_difference`]).
+    pub(crate) fn pair_sweep<T: Scalar>(
+        x: f64,
+        m: T,
+        n_max: usize,
+        rho_x: &mut [f64],
+        rho_z: &mut [T],
+        diff: &mut [T],
+    ) => pair_sweep_body
 }
 
 #[inline(always)]
-fn sweep_real_body(
+fn pair_sweep_body<T: Scalar>(
     x: f64,
-    m: f64,
+    m: T,
     n_max: usize,
     rho_x: &mut [f64],
-    rho_z: &mut [f64],
-    diff: &mut [f64],
+    rho_z: &mut [T],
+    diff: &mut [T],
 ) {
     let z = m * x;
-    let start = downward_start(z.max(x), n_max).max(n_max + 1);
-    let x_inv = RecipReal::new(x);
-    let z_inv = RecipReal::of_product(m, x);
+    let start = downward_start(z.modulus().max(x), n_max).max(n_max + 1);
+    let x_inv = Recip::<f64>::new(x);
+    let z_inv = Recip::of_product(m, x);
     let denom = 2.0 * start as f64 + 3.0;
     let mut r_x = x / denom;
     let mut r_z = z / denom;
@@ -363,37 +300,43 @@ fn sweep_real_body(
         &mut rho_z[..=n_max],
         &mut diff[..=n_max],
     );
-    if (m - 1.0).abs() < NEAR_ONE {
-        // Near m = 1, Δ_n by its own recurrence (see [`psi_ratio_difference`]).
-        let delta = (1.0 - m) / m; // 1/m − 1
-        let mut d = (1.0 - m) * (x / denom);
-        for n in (1..=start).rev() {
+    let one = T::real(1.0);
+    if (m - one).modulus() < NEAR_ONE {
+        let delta = (one - m) / m; // 1/m − 1
+        let mut d = (one - m) * (x / denom);
+        let mut step = |n: usize| {
             let w = 2.0 * n as f64 + 1.0;
             let w_x = x_inv.times(w);
             r_x = 1.0 / (w_x - r_x);
-            r_z = 1.0 / (z_inv.times(w) - r_z);
+            r_z = (z_inv.times(w) - r_z).recip();
             d = (delta * w_x + d) * r_z * r_x;
-            if n - 1 <= n_max {
-                rho_x[n - 1] = r_x;
-                rho_z[n - 1] = r_z;
-                diff[n - 1] = d;
-            }
+            (r_x, r_z, d)
+        };
+        for n in (n_max + 2..=start).rev() {
+            step(n);
+        }
+        for n in (1..=n_max + 1).rev() {
+            (rho_x[n - 1], rho_z[n - 1], diff[n - 1]) = step(n);
         }
         return;
     }
-    // Above n_max only the ratios are carried (no stores).
-    for n in (n_max + 2..=start).rev() {
+    // Far from m = 1 the plain difference loses nothing. (A Miller form on unnormalised ψ, with
+    // a multiply–add chain instead of the division, was tried: no faster here and 10–25× less
+    // accurate at the resonant n ≈ x of x = 1e4.)
+    let mut step = |n: usize| {
         let w = 2.0 * n as f64 + 1.0;
         r_x = 1.0 / (x_inv.times(w) - r_x);
-        r_z = 1.0 / (z_inv.times(w) - r_z);
+        r_z = (z_inv.times(w) - r_z).recip();
+        (r_x, r_z)
+    };
+    for n in (n_max + 2..=start).rev() {
+        step(n);
     }
     for n in (1..=n_max + 1).rev() {
-        let w = 2.0 * n as f64 + 1.0;
-        r_x = 1.0 / (x_inv.times(w) - r_x);
-        r_z = 1.0 / (z_inv.times(w) - r_z);
-        rho_x[n - 1] = r_x;
-        rho_z[n - 1] = r_z;
-        diff[n - 1] = r_x - r_z;
+        let (a, b) = step(n);
+        rho_x[n - 1] = a;
+        rho_z[n - 1] = b;
+        diff[n - 1] = T::real(a) - b;
     }
 }
 
@@ -407,7 +350,7 @@ fn sweep_real_body(
 /// rest is set to ∞ and callers truncate the series there.
 pub fn psi_chi(x: f64, n_max: usize) -> (Vec<f64>, Vec<f64>) {
     let rho = psi_ratios_real(x, n_max);
-    let x_inv = RecipReal::new(x);
+    let x_inv = Recip::<f64>::new(x);
     let mut psi = vec![0.0; n_max + 1];
     let mut chi = vec![0.0; n_max + 1];
     let (s, c) = x.sin_cos();
