@@ -33,7 +33,7 @@ pub fn wiscombe_terms(x: f64) -> usize {
 }
 
 /// How far the coefficient loop runs for a rule (shared by [`coefficients`] and
-/// [`sphere_efficiencies`], which must agree term for term).
+/// [`sphere_efficiencies`] through [`run_and_cut`]).
 struct TermPlan {
     n_w: usize,
     /// Terms computed (grown if the tail is not negligible there).
@@ -83,7 +83,7 @@ impl TermPlan {
 /// The running sums of [`super::efficiencies::efficiencies`], term by term in the same order, with
 /// a history [2(|a_n|² + |b_n|²), sums…] from index `record_from` on, so the sums at any cut
 /// ≥ record_from + 1 are known after the loop without storing a_n, b_n.
-struct EfficiencySums<'h> {
+struct EfficiencySums {
     sca: f64,
     abs: f64,
     back: Complex64,
@@ -92,10 +92,42 @@ struct EfficiencySums<'h> {
     inv_n: f64,
     prev: (Complex64, Complex64),
     record_from: usize,
-    history: &'h mut Vec<[f64; 6]>,
+    history: Vec<[f64; 6]>,
 }
 
-impl TermSink for EfficiencySums<'_> {
+impl EfficiencySums {
+    fn new(record_from: usize, history: Vec<[f64; 6]>) -> Self {
+        EfficiencySums {
+            sca: 0.0,
+            abs: 0.0,
+            back: Complex64::new(0.0, 0.0),
+            g_sum: 0.0,
+            sign: -1.0,
+            inv_n: 1.0,
+            prev: (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)),
+            record_from,
+            history,
+        }
+    }
+
+    /// History row of the term at index i (n = i + 1), if recorded.
+    fn recorded(&self, i: usize) -> Option<&[f64; 6]> {
+        i.checked_sub(self.record_from)
+            .and_then(|k| self.history.get(k))
+    }
+}
+
+impl TermSink for EfficiencySums {
+    fn reset(&mut self, _n_hi: usize) {
+        let history = std::mem::take(&mut self.history);
+        *self = EfficiencySums::new(self.record_from, history);
+        self.history.clear();
+    }
+
+    fn bound(&self, i: usize) -> f64 {
+        (i as f64 + 1.5) * self.recorded(i).map_or(0.0, |h| h[0]).sqrt()
+    }
+
     #[inline(always)]
     fn push(
         &mut self,
@@ -141,47 +173,17 @@ impl TermSink for EfficiencySums<'_> {
 /// sums in the same order; tested bit for bit), for workloads over many sizes.
 pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Efficiencies> {
     check_domain(x, m)?;
-    let TermPlan {
-        n_w,
-        mut n_hi,
-        min_terms,
-        negligible,
-    } = TermPlan::new(x, rule)?;
+    let plan = TermPlan::new(x, rule)?;
     // The smallest cut any rule can make below the computed count.
     let lowest_cut = match rule {
-        TermRule::Fixed(n) => n.min(min_terms),
-        _ => min_terms,
+        TermRule::Fixed(n) => n.min(plan.min_terms),
+        _ => plan.min_terms,
     }
     .max(1);
-    let mut history = BUFFERS.with(|cell| std::mem::take(&mut cell.borrow_mut().history));
-    let mut result = None;
-    for _attempt in 0..6 {
-        history.clear();
-        let mut sums = EfficiencySums {
-            sca: 0.0,
-            abs: 0.0,
-            back: Complex64::new(0.0, 0.0),
-            g_sum: 0.0,
-            sign: -1.0,
-            inv_n: 1.0,
-            prev: (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)),
-            record_from: lowest_cut - 1,
-            history: &mut history,
-        };
-        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, &mut sums);
-        let available = end.count;
-        let rms = end.rms_sq.sqrt();
-        if let TermRule::Tolerance(_) = rule {
-            if !end.converged && rms > 0.0 {
-                n_hi = n_hi + n_hi / 2 + 50;
-                continue;
-            }
-        }
-        if !(end.rms_sq.is_finite() && end.finite_check.is_finite()) {
-            result = Some(Err(non_finite_coefficients(x, m)));
-            break;
-        }
-        let record_from = sums.record_from;
+    let history = BUFFERS.with(|cell| std::mem::take(&mut cell.borrow_mut().history));
+    let mut sums = EfficiencySums::new(lowest_cut - 1, history);
+    let cut = run_and_cut(x, m, rule, plan, &mut sums);
+    let result = cut.map(|cut| {
         let running = [
             0.0,
             sums.sca,
@@ -190,45 +192,99 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
             sums.back.im,
             sums.g_sum,
         ];
-        let recorded = |i: usize| i.checked_sub(record_from).and_then(|k| history.get(k));
-        // The cut of `coefficients` (same bounds, same order of summation).
+        let at_cut = if cut.terms >= cut.available {
+            running
+        } else {
+            *sums.recorded(cut.terms - 1).unwrap_or(&running)
+        };
+        let back = Complex64::new(at_cut[3], at_cut[4]);
+        finish(x * x, at_cut[1], at_cut[2], back, at_cut[5])
+    });
+    let mut history = std::mem::take(&mut sums.history);
+    if history.capacity() > RETAINED_TERMS {
+        history = Vec::new();
+    }
+    BUFFERS.with(|cell| cell.borrow_mut().history = history);
+    result
+}
+
+/// Where the shared retry-and-cut of [`run_and_cut`] left the series.
+struct Cut {
+    /// Terms kept (≥ 1).
+    terms: usize,
+    /// Terms computed.
+    available: usize,
+    /// Σ of the per-term bounds beyond `terms`: the tail bound on |S1|, |S2|.
+    tail: f64,
+}
+
+/// The coefficient loop with its retries (a tolerance rule grows the computed count by half
+/// until the last terms are negligible) and the cut for the rule (the tolerance cut sums the
+/// tail from the end). [`coefficients`] and [`sphere_efficiencies`] both come through here, so
+/// they agree term for term whatever their sinks keep.
+fn run_and_cut<S: TermSink>(
+    x: f64,
+    m: Complex64,
+    rule: TermRule,
+    plan: TermPlan,
+    sink: &mut S,
+) -> Result<Cut> {
+    let TermPlan {
+        n_w,
+        mut n_hi,
+        min_terms,
+        negligible,
+    } = plan;
+    for _attempt in 0..6 {
+        sink.reset(n_hi);
+        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, sink);
+        let available = end.count;
+        let rms = end.rms_sq.sqrt();
+        if let TermRule::Tolerance(_) = rule {
+            // The last computed terms must be negligible, or we have not gone far enough.
+            if !end.converged && rms > 0.0 {
+                n_hi = n_hi + n_hi / 2 + 50;
+                continue;
+            }
+        }
+        // Any NaN or ∞ among the outputs propagates into these sums.
+        if !(end.rms_sq.is_finite() && end.finite_check.is_finite()) {
+            return Err(non_finite_coefficients(x, m));
+        }
+        // Keep `terms`; the tail Σ_{i ≥ terms} bound(i) is summed from the end.
         let floor = min_terms.min(available).max(1);
-        let terms = match rule {
+        let (terms, tail) = match rule {
             TermRule::Tolerance(t) => {
                 let limit = t * rms;
                 let (mut acc, mut cut) = (0.0, floor);
                 for i in (floor..available).rev() {
-                    let bound = (i as f64 + 1.5) * recorded(i).map_or(0.0, |h| h[0]).sqrt();
+                    let bound = sink.bound(i);
                     if acc + bound > limit {
                         cut = i + 1;
                         break;
                     }
                     acc += bound;
                 }
-                cut
+                (cut, acc)
             }
-            TermRule::Wiscombe => n_w.clamp(1, available.max(1)),
-            TermRule::Fixed(n) => n.clamp(1, available.max(1)),
+            TermRule::Wiscombe | TermRule::Fixed(_) => {
+                let keep = match rule {
+                    TermRule::Fixed(n) => n,
+                    _ => n_w,
+                }
+                .clamp(1, available.max(1));
+                (keep, (keep..available).map(|i| sink.bound(i)).sum::<f64>())
+            }
         };
-        let at_cut = if terms >= available {
-            running
-        } else {
-            *recorded(terms - 1).unwrap_or(&running)
-        };
-        let x2 = x * x;
-        let back = Complex64::new(at_cut[3], at_cut[4]);
-        result = Some(Ok(finish(x2, at_cut[1], at_cut[2], back, at_cut[5])));
-        break;
+        return Ok(Cut {
+            terms,
+            available,
+            tail,
+        });
     }
-    if history.capacity() > RETAINED_TERMS {
-        history = Vec::new();
-    }
-    BUFFERS.with(|cell| cell.borrow_mut().history = history);
-    result.unwrap_or_else(|| {
-        Err(GlareError::NoConvergence {
-            what: "Mie series".into(),
-            detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
-        })
+    Err(GlareError::NoConvergence {
+        what: "Mie series".into(),
+        detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
     })
 }
 
@@ -293,6 +349,11 @@ pub const X_MAX: f64 = 1e6;
 /// Receives each term of the coefficient loop (stored for [`coefficients`], or summed into the
 /// efficiencies for [`sphere_efficiencies`]). `s` = 2(|a_n|² + |b_n|²).
 trait TermSink {
+    /// Starts over for an attempt computing up to `n_hi` terms.
+    fn reset(&mut self, n_hi: usize);
+    /// (n + ½)√(2(|a_n|² + |b_n|²)) of the term at index i (n = i + 1), the per-term bound on
+    /// |S| (0 where the sink needs no cut).
+    fn bound(&self, i: usize) -> f64;
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
@@ -334,6 +395,14 @@ impl Raw {
 }
 
 impl TermSink for Raw {
+    fn reset(&mut self, n_hi: usize) {
+        *self = Raw::with_capacity(n_hi);
+    }
+
+    fn bound(&self, i: usize) -> f64 {
+        self.bounds[i]
+    }
+
     #[inline(always)]
     fn push(
         &mut self,
@@ -776,88 +845,42 @@ fn term_bound(n: usize, a: Complex64, b: Complex64) -> f64 {
 /// number of terms set by `rule`.
 pub fn coefficients(x: f64, m: Complex64, rule: TermRule) -> Result<Coefficients> {
     check_domain(x, m)?;
-    let TermPlan {
-        n_w,
-        mut n_hi,
-        min_terms,
-        negligible,
-    } = TermPlan::new(x, rule)?;
-    for _attempt in 0..6 {
-        let mut raw = Raw::with_capacity(n_hi);
-        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, &mut raw);
-        let available = raw.a.len();
-        let rms = end.rms_sq.sqrt();
-        if let TermRule::Tolerance(_) = rule {
-            // The last computed terms must be negligible, or we have not gone far enough.
-            if !end.converged && rms > 0.0 {
-                n_hi = n_hi + n_hi / 2 + 50;
-                continue;
-            }
-        }
-        // Keep `terms`; the tail Σ_{i ≥ terms} bounds[i] is summed from the end.
-        let floor = min_terms.min(available).max(1);
-        let (terms, tail) = match rule {
-            TermRule::Tolerance(t) => {
-                let limit = t * rms;
-                let (mut acc, mut cut) = (0.0, floor);
-                for i in (floor..available).rev() {
-                    if acc + raw.bounds[i] > limit {
-                        cut = i + 1;
-                        break;
-                    }
-                    acc += raw.bounds[i];
-                }
-                (cut, acc)
-            }
-            TermRule::Wiscombe | TermRule::Fixed(_) => {
-                let keep = match rule {
-                    TermRule::Fixed(n) => n,
-                    _ => n_w,
-                }
-                .clamp(1, available.max(1));
-                let rest = raw.bounds.get(keep..).unwrap_or(&[]);
-                (keep, rest.iter().sum::<f64>())
-            }
-        };
-        let kept_sum = (raw.bound_sum - tail).max(0.0);
-        // Rounding: a_n, b_n carry relative errors growing like √n·ε from the recurrences
-        // (measured against mpmath), and the angle sum adds ε per term, so the error of S is
-        // bounded by ~3ε√N Σ_n (n + ½)(|a_n| + |b_n|) (checked at every reference case).
-        let eps = f64::EPSILON;
-        let rounding = 3.0 * eps * (terms as f64).sqrt() * kept_sum;
-        let mut coeffs = Coefficients {
-            x,
-            m,
-            a: raw.a,
-            b: raw.b,
-            absorption_a: raw.absorption_a,
-            absorption_b: raw.absorption_b,
-            a_minus_b: raw.a_minus_b,
-            wiscombe_terms: n_w,
-            rule,
-            tail_bound: tail,
-            rounding_bound: rounding,
-        };
-        if available == 0 {
-            // |χ_1| ≥ 1e150 cannot happen for x ≥ X_MIN; keep one zero term for safety.
-            coeffs.a = vec![Complex64::new(0.0, 0.0)];
-            coeffs.b = vec![Complex64::new(0.0, 0.0)];
-            coeffs.absorption_a = vec![0.0];
-            coeffs.absorption_b = vec![0.0];
-            coeffs.a_minus_b = vec![Complex64::new(0.0, 0.0)];
-        }
-        coeffs.truncate(terms);
-        // Any NaN or ∞ among the kept values propagates into these sums.
-        let finite = raw.bound_sum.is_finite() && end.finite_check.is_finite();
-        if !finite {
-            return Err(non_finite_coefficients(x, m));
-        }
-        return Ok(coeffs);
+    let plan = TermPlan::new(x, rule)?;
+    let n_w = plan.n_w;
+    let mut raw = Raw::with_capacity(0);
+    let Cut {
+        terms,
+        available,
+        tail,
+    } = run_and_cut(x, m, rule, plan, &mut raw)?;
+    let kept_sum = (raw.bound_sum - tail).max(0.0);
+    // Rounding: a_n, b_n carry relative errors growing like √n·ε from the recurrences
+    // (measured against mpmath), and the angle sum adds ε per term, so the error of S is
+    // bounded by ~3ε√N Σ_n (n + ½)(|a_n| + |b_n|) (checked at every reference case).
+    let rounding = 3.0 * f64::EPSILON * (terms as f64).sqrt() * kept_sum;
+    let mut coeffs = Coefficients {
+        x,
+        m,
+        a: raw.a,
+        b: raw.b,
+        absorption_a: raw.absorption_a,
+        absorption_b: raw.absorption_b,
+        a_minus_b: raw.a_minus_b,
+        wiscombe_terms: n_w,
+        rule,
+        tail_bound: tail,
+        rounding_bound: rounding,
+    };
+    if available == 0 {
+        // |χ_1| ≥ 1e150 cannot happen for x ≥ X_MIN; keep one zero term for safety.
+        coeffs.a = vec![Complex64::new(0.0, 0.0)];
+        coeffs.b = vec![Complex64::new(0.0, 0.0)];
+        coeffs.absorption_a = vec![0.0];
+        coeffs.absorption_b = vec![0.0];
+        coeffs.a_minus_b = vec![Complex64::new(0.0, 0.0)];
     }
-    Err(GlareError::NoConvergence {
-        what: "Mie series".into(),
-        detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
-    })
+    coeffs.truncate(terms);
+    Ok(coeffs)
 }
 
 /// Read access only: every per-term array has `terms()` entries (n = 1 … terms at index n − 1),
