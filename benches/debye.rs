@@ -6,10 +6,13 @@
 //! - `shared_kernel_p0to7_rest`: the same nine components in one pass (`debye::amplitudes`);
 //! - `mie_s_full`: the full Mie S at the same angles (`mie::amplitudes`), the reference cost.
 //!
-//! The machine is shared, so wall-clock times swing with the load; `cpu_time_report` also prints
-//! the CPU time per call (summed over this process's threads, from /proc/self/task/*/schedstat
-//! on Linux), whose ratios do not.
+//! The machine is shared, so wall-clock times swing with the load: criterion measures CPU time
+//! (all threads, `getrusage`, see `common`), and `cpu_time_report` prints the CPU time per call
+//! of the three amplitude paths side by side.
 
+mod common;
+
+use common::CpuTime;
 use criterion::{criterion_group, criterion_main, Criterion};
 use glare::debye::{amplitudes, Component, DebyeCoefficients};
 use glare::mie::{self, TermRule};
@@ -57,7 +60,7 @@ fn old_per_component(d: &DebyeCoefficients, comps: &[Component], mu: &[f64]) -> 
         .sum()
 }
 
-fn bench(c: &mut Criterion) {
+fn bench(c: &mut Criterion<CpuTime>) {
     let Case {
         mie_c,
         d,
@@ -100,7 +103,7 @@ fn cpu_ms_per_call(reps: usize, mut f: impl FnMut()) -> Option<f64> {
     Some((cpu_ns()? - start) as f64 / reps as f64 / 1e6)
 }
 
-fn cpu_time_report(_: &mut Criterion) {
+fn cpu_time_report(_: &mut Criterion<CpuTime>) {
     let Case {
         mie_c,
         d,
@@ -130,5 +133,9 @@ fn cpu_time_report(_: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, cpu_time_report);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = bench, cpu_time_report
+}
 criterion_main!(benches);

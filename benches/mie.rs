@@ -7,9 +7,13 @@
 //!   real m = 1.3317 (blocked real loop) and complex m = 1.33+1e-8i, and the complex ratio
 //!   sweep `psi_ratio_difference` alone at x = 1e4, 1e5.
 //!
-//! Peer times are not kept here: `references/bench_peers.py` measures them beside
+//! Times are CPU time of the process (all threads, `getrusage`; see `common`), so the 2-thread
+//! kernel benches report the sum over both threads. Peer times are not kept here: `references/bench_peers.py` measures them beside
 //! `glare bench mie` in one run. `GLARE_SIMD=avx2` benches the AVX2 kernel on an AVX-512 CPU.
 
+mod common;
+
+use common::CpuTime;
 use criterion::{criterion_group, criterion_main, Criterion};
 use glare::mie::{self, TermRule};
 use num_complex::Complex64;
@@ -22,7 +26,7 @@ fn angles_20000() -> Vec<f64> {
         .collect()
 }
 
-fn bench_angles(c: &mut Criterion) {
+fn bench_angles(c: &mut Criterion<CpuTime>) {
     let angles = angles_20000();
     let m = Complex64::new(1.3317, 0.0);
     let mut group = c.benchmark_group("mie");
@@ -54,7 +58,7 @@ fn bench_angles(c: &mut Criterion) {
     group.finish();
 }
 
-fn bench_coefficients(c: &mut Criterion) {
+fn bench_coefficients(c: &mut Criterion<CpuTime>) {
     let mut group = c.benchmark_group("mie_coefficients");
     group.sample_size(20);
     let real = Complex64::new(1.3317, 0.0);
@@ -75,5 +79,9 @@ fn bench_coefficients(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_angles, bench_coefficients);
+criterion_group! {
+    name = benches;
+    config = Criterion::default().with_measurement(CpuTime);
+    targets = bench_angles, bench_coefficients
+}
 criterion_main!(benches);

@@ -1,10 +1,12 @@
 //! Which instruction set the SIMD kernels run on, and the FMA peak of this CPU.
 //!
-//! The hot loops (the amplitude kernel of `mie`/`debye`, the Riccati–Bessel sweeps) are compiled
-//! three times, for AVX-512F+FMA, AVX2+FMA and portably, and the best one the CPU has is picked at
-//! run time. The environment variable `GLARE_SIMD=avx512|avx2|portable` picks one by hand (so the
-//! AVX2 kernel can be measured on an AVX-512 machine); naming one the CPU lacks, or anything else,
-//! is an error from the first kernel call (`GlareError::InvalidInput` naming `GLARE_SIMD`).
+//! The amplitude kernel of `mie`/`debye` is compiled three times, for AVX-512F+FMA, AVX2+FMA and
+//! portably, and the best one the CPU has is picked at run time (shapes and measured GFLOP/s in
+//! `mie::kernel`); the scalar hot loops (Riccati–Bessel sweeps, coefficient loops, the Debye
+//! interface) twice, with FMA and portably (`fma_dispatch!`). The environment variable
+//! `GLARE_SIMD=avx512|avx2|portable` picks one by hand (so the AVX2 kernel can be measured on an
+//! AVX-512 machine); naming one the CPU lacks, or anything else, is an error from the first
+//! kernel call (`GlareError::InvalidInput` naming `GLARE_SIMD`).
 //!
 //! [`fma_peak`] measures what the CPU's FMA units deliver: independent `vfmadd231pd` chains, enough
 //! to cover the latency, timed in thread CPU time (so other load on a shared machine does not

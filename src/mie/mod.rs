@@ -23,9 +23,12 @@
 //! - Terms: by default until the tail bound is below 1e-17 of the rms amplitude, never fewer
 //!   than Wiscombe's N ([`TermRule`]); the result reports the count and an error estimate
 //!   (tail bound + rounding bound 3ε√N Σ(n+½)(|a_n|+|b_n|), checked against mpmath).
-//! - Real m (Im m = 0) takes a real form of the same sweep and algebra (real divisions, one per
-//!   term for a_n, b_n, a_n − b_n; the per-term algebra vectorised block by block); it agrees with
-//!   the complex form to rounding (tests/mie_fast_path.rs).
+//! - One numerical core for real and complex m: the downward ratio sweeps and the double-double
+//!   1/z (also Debye's) are generic over f64 and Complex64 (`riccati::Scalar`, `Recip<T>`), and
+//!   so is the Bohren & Huffman algebra. Real m (Im m = 0) runs it with real divisions, one per
+//!   term for a_n, b_n, a_n − b_n, the per-term algebra vectorised block by block; it agrees
+//!   with the complex form to rounding (tests/mie_fast_path.rs). The hot loops are compiled
+//!   with FMA where the CPU has it (`simd::fma_dispatch!`, same results either way).
 //! - [`sphere_efficiencies`]: the Q's of one sphere with the sums fused into the coefficient loop
 //!   and nothing stored, bit for bit `efficiencies(&coefficients(..))` (for many sizes).
 //! - Accuracy against the 40-digit mpmath reference (tests/mie_reference.rs): max over angles
