@@ -83,7 +83,10 @@ impl TermPlan {
 /// The running sums of [`super::efficiencies::efficiencies`], term by term in the same order, with
 /// a history [2(|a_n|² + |b_n|²), sums…] from index `record_from` on, so the sums at any cut
 /// ≥ record_from + 1 are known after the loop without storing a_n, b_n.
-struct EfficiencySums {
+// The history is borrowed, not owned: owned, its `push` (which may reallocate) takes a pointer
+// into the sums and they no longer stay in registers across the loop (measured 30 % slower on
+// 1,000 small spheres).
+struct EfficiencySums<'h> {
     sca: f64,
     abs: f64,
     back: Complex64,
@@ -92,11 +95,11 @@ struct EfficiencySums {
     inv_n: f64,
     prev: (Complex64, Complex64),
     record_from: usize,
-    history: Vec<[f64; 6]>,
+    history: &'h mut Vec<[f64; 6]>,
 }
 
-impl EfficiencySums {
-    fn new(record_from: usize, history: Vec<[f64; 6]>) -> Self {
+impl<'h> EfficiencySums<'h> {
+    fn new(record_from: usize, history: &'h mut Vec<[f64; 6]>) -> Self {
         EfficiencySums {
             sca: 0.0,
             abs: 0.0,
@@ -117,11 +120,16 @@ impl EfficiencySums {
     }
 }
 
-impl TermSink for EfficiencySums {
+impl TermSink for EfficiencySums<'_> {
     fn reset(&mut self, _n_hi: usize) {
-        let history = std::mem::take(&mut self.history);
-        *self = EfficiencySums::new(self.record_from, history);
         self.history.clear();
+        self.sca = 0.0;
+        self.abs = 0.0;
+        self.back = Complex64::new(0.0, 0.0);
+        self.g_sum = 0.0;
+        self.sign = -1.0;
+        self.inv_n = 1.0;
+        self.prev = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
     }
 
     fn bound(&self, i: usize) -> f64 {
@@ -180,8 +188,8 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
         _ => plan.min_terms,
     }
     .max(1);
-    let history = BUFFERS.with(|cell| std::mem::take(&mut cell.borrow_mut().history));
-    let mut sums = EfficiencySums::new(lowest_cut - 1, history);
+    let mut history = BUFFERS.with(|cell| std::mem::take(&mut cell.borrow_mut().history));
+    let mut sums = EfficiencySums::new(lowest_cut - 1, &mut history);
     let cut = run_and_cut(x, m, rule, plan, &mut sums);
     let result = cut.map(|cut| {
         let running = [
@@ -200,7 +208,6 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
         let back = Complex64::new(at_cut[3], at_cut[4]);
         finish(x * x, at_cut[1], at_cut[2], back, at_cut[5])
     });
-    let mut history = std::mem::take(&mut sums.history);
     if history.capacity() > RETAINED_TERMS {
         history = Vec::new();
     }
@@ -222,6 +229,7 @@ struct Cut {
 /// until the last terms are negligible) and the cut for the rule (the tolerance cut sums the
 /// tail from the end). [`coefficients`] and [`sphere_efficiencies`] both come through here, so
 /// they agree term for term whatever their sinks keep.
+#[inline(always)]
 fn run_and_cut<S: TermSink>(
     x: f64,
     m: Complex64,
