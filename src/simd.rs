@@ -1,10 +1,12 @@
 //! Which instruction set the SIMD kernels run on, and the FMA peak of this CPU.
 //!
-//! The hot loops (the amplitude kernel of `mie`/`debye`, the Riccati–Bessel sweeps) are compiled
-//! three times, for AVX-512F+FMA, AVX2+FMA and portably, and the best one the CPU has is picked at
-//! run time. The environment variable `GLARE_SIMD=avx512|avx2|portable` picks one by hand (so the
-//! AVX2 kernel can be measured on an AVX-512 machine); naming one the CPU lacks, or anything else,
-//! is an error from the first kernel call (`GlareError::InvalidInput` naming `GLARE_SIMD`).
+//! The amplitude kernel of `mie`/`debye` is compiled three times, for AVX-512F+FMA, AVX2+FMA and
+//! portably, and the best one the CPU has is picked at run time (shapes and measured GFLOP/s in
+//! `mie::kernel`); the scalar hot loops (Riccati–Bessel sweeps, coefficient loops, the Debye
+//! interface) twice, with FMA and portably (`fma_dispatch!`). The environment variable
+//! `GLARE_SIMD=avx512|avx2|portable` picks one by hand (so the AVX2 kernel can be measured on an
+//! AVX-512 machine); naming one the CPU lacks, or anything else, is an error from the first
+//! kernel call (`GlareError::InvalidInput` naming `GLARE_SIMD`).
 //!
 //! [`fma_peak`] measures what the CPU's FMA units deliver: independent `vfmadd231pd` chains, enough
 //! to cover the latency, timed in thread CPU time (so other load on a shared machine does not
@@ -116,6 +118,41 @@ fn from_env(value: Option<&str>) -> std::result::Result<Isa, (String, String)> {
 pub fn active() -> Isa {
     selection().unwrap_or_else(|_| detected())
 }
+
+/// Whether the scalar hot loops (Riccati–Bessel sweeps, coefficient loops) run compiled with
+/// FMA: `f64::mul_add` (the double-double products) is then one instruction instead of a libm
+/// call. Follows [`active`], so `GLARE_SIMD=portable` measures the portable form.
+#[inline]
+pub(crate) fn has_fma() -> bool {
+    active() != Isa::Portable
+}
+
+/// `fma_dispatch!(fn name<S: Bound>(args…) -> R => body);` defines `name`, which calls
+/// `body(args…)` (an `#[inline(always)]` function) through a copy compiled with
+/// `#[target_feature(enable = "fma")]` when [`has_fma`], and as is otherwise. One generic
+/// parameter at most. The same results either way: Rust never contracts `a * b + c` into an
+/// FMA, only `mul_add` becomes one.
+macro_rules! fma_dispatch {
+    ($(#[$attr:meta])* $vis:vis fn $name:ident $(<$g:ident: $bound:path>)?
+        ($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $body:path) => {
+        $(#[$attr])*
+        $vis fn $name$(<$g: $bound>)?($($arg: $ty),*) $(-> $ret)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "fma")]
+                unsafe fn fused$(<$g: $bound>)?($($arg: $ty),*) $(-> $ret)? {
+                    $body($($arg),*)
+                }
+                if $crate::simd::has_fma() {
+                    // SAFETY: FMA support was detected at run time (`has_fma`).
+                    return unsafe { fused($($arg),*) };
+                }
+            }
+            $body($($arg),*)
+        }
+    };
+}
+pub(crate) use fma_dispatch;
 
 /// A measured FMA peak of this CPU for one instruction set.
 #[derive(Clone, Copy, Debug, serde::Serialize)]

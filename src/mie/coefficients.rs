@@ -1,9 +1,7 @@
 //! The external-field coefficients a_n, b_n (Bohren & Huffman (4.88)) and the number of terms.
 
 use super::efficiencies::{finish, Efficiencies};
-use super::riccati::{
-    has_fma, psi0_consistent, sweep, sweep_real, RecipComplex, RecipReal, CHI_LIMIT,
-};
+use super::riccati::{pair_sweep, psi0_consistent, Recip, Scalar, CHI_LIMIT};
 use crate::error::{GlareError, Result};
 use num_complex::Complex64;
 
@@ -35,7 +33,7 @@ pub fn wiscombe_terms(x: f64) -> usize {
 }
 
 /// How far the coefficient loop runs for a rule (shared by [`coefficients`] and
-/// [`sphere_efficiencies`], which must agree term for term).
+/// [`sphere_efficiencies`] through [`run_and_cut`]).
 struct TermPlan {
     n_w: usize,
     /// Terms computed (grown if the tail is not negligible there).
@@ -85,6 +83,9 @@ impl TermPlan {
 /// The running sums of [`super::efficiencies::efficiencies`], term by term in the same order, with
 /// a history [2(|a_n|² + |b_n|²), sums…] from index `record_from` on, so the sums at any cut
 /// ≥ record_from + 1 are known after the loop without storing a_n, b_n.
+// The history is borrowed, not owned: owned, its `push` (which may reallocate) takes a pointer
+// into the sums and they no longer stay in registers across the loop (measured 30 % slower on
+// 1,000 small spheres).
 struct EfficiencySums<'h> {
     sca: f64,
     abs: f64,
@@ -97,7 +98,44 @@ struct EfficiencySums<'h> {
     history: &'h mut Vec<[f64; 6]>,
 }
 
+impl<'h> EfficiencySums<'h> {
+    fn new(record_from: usize, history: &'h mut Vec<[f64; 6]>) -> Self {
+        EfficiencySums {
+            sca: 0.0,
+            abs: 0.0,
+            back: Complex64::new(0.0, 0.0),
+            g_sum: 0.0,
+            sign: -1.0,
+            inv_n: 1.0,
+            prev: (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)),
+            record_from,
+            history,
+        }
+    }
+
+    /// History row of the term at index i (n = i + 1), if recorded.
+    fn recorded(&self, i: usize) -> Option<&[f64; 6]> {
+        i.checked_sub(self.record_from)
+            .and_then(|k| self.history.get(k))
+    }
+}
+
 impl TermSink for EfficiencySums<'_> {
+    fn reset(&mut self, _n_hi: usize) {
+        self.history.clear();
+        self.sca = 0.0;
+        self.abs = 0.0;
+        self.back = Complex64::new(0.0, 0.0);
+        self.g_sum = 0.0;
+        self.sign = -1.0;
+        self.inv_n = 1.0;
+        self.prev = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+    }
+
+    fn bound(&self, i: usize) -> f64 {
+        (i as f64 + 1.5) * self.recorded(i).map_or(0.0, |h| h[0]).sqrt()
+    }
+
     #[inline(always)]
     fn push(
         &mut self,
@@ -143,47 +181,17 @@ impl TermSink for EfficiencySums<'_> {
 /// sums in the same order; tested bit for bit), for workloads over many sizes.
 pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Efficiencies> {
     check_domain(x, m)?;
-    let TermPlan {
-        n_w,
-        mut n_hi,
-        min_terms,
-        negligible,
-    } = TermPlan::new(x, rule)?;
+    let plan = TermPlan::new(x, rule)?;
     // The smallest cut any rule can make below the computed count.
     let lowest_cut = match rule {
-        TermRule::Fixed(n) => n.min(min_terms),
-        _ => min_terms,
+        TermRule::Fixed(n) => n.min(plan.min_terms),
+        _ => plan.min_terms,
     }
     .max(1);
     let mut history = BUFFERS.with(|cell| std::mem::take(&mut cell.borrow_mut().history));
-    let mut result = None;
-    for _attempt in 0..6 {
-        history.clear();
-        let mut sums = EfficiencySums {
-            sca: 0.0,
-            abs: 0.0,
-            back: Complex64::new(0.0, 0.0),
-            g_sum: 0.0,
-            sign: -1.0,
-            inv_n: 1.0,
-            prev: (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)),
-            record_from: lowest_cut - 1,
-            history: &mut history,
-        };
-        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, &mut sums);
-        let available = end.count;
-        let rms = end.rms_sq.sqrt();
-        if let TermRule::Tolerance(_) = rule {
-            if !end.converged && rms > 0.0 {
-                n_hi = n_hi + n_hi / 2 + 50;
-                continue;
-            }
-        }
-        if !(end.rms_sq.is_finite() && end.finite_check.is_finite()) {
-            result = Some(Err(non_finite_coefficients(x, m)));
-            break;
-        }
-        let record_from = sums.record_from;
+    let mut sums = EfficiencySums::new(lowest_cut - 1, &mut history);
+    let cut = run_and_cut(x, m, rule, plan, &mut sums);
+    let result = cut.map(|cut| {
         let running = [
             0.0,
             sums.sca,
@@ -192,45 +200,99 @@ pub fn sphere_efficiencies(x: f64, m: Complex64, rule: TermRule) -> Result<Effic
             sums.back.im,
             sums.g_sum,
         ];
-        let recorded = |i: usize| i.checked_sub(record_from).and_then(|k| history.get(k));
-        // The cut of `coefficients` (same bounds, same order of summation).
+        let at_cut = if cut.terms >= cut.available {
+            running
+        } else {
+            *sums.recorded(cut.terms - 1).unwrap_or(&running)
+        };
+        let back = Complex64::new(at_cut[3], at_cut[4]);
+        finish(x * x, at_cut[1], at_cut[2], back, at_cut[5])
+    });
+    if history.capacity() > RETAINED_TERMS {
+        history = Vec::new();
+    }
+    BUFFERS.with(|cell| cell.borrow_mut().history = history);
+    result
+}
+
+/// Where the shared retry-and-cut of [`run_and_cut`] left the series.
+struct Cut {
+    /// Terms kept (≥ 1).
+    terms: usize,
+    /// Terms computed.
+    available: usize,
+    /// Σ of the per-term bounds beyond `terms`: the tail bound on |S1|, |S2|.
+    tail: f64,
+}
+
+/// The coefficient loop with its retries (a tolerance rule grows the computed count by half
+/// until the last terms are negligible) and the cut for the rule (the tolerance cut sums the
+/// tail from the end). [`coefficients`] and [`sphere_efficiencies`] both come through here, so
+/// they agree term for term whatever their sinks keep.
+#[inline(always)]
+fn run_and_cut<S: TermSink>(
+    x: f64,
+    m: Complex64,
+    rule: TermRule,
+    plan: TermPlan,
+    sink: &mut S,
+) -> Result<Cut> {
+    let TermPlan {
+        n_w,
+        mut n_hi,
+        min_terms,
+        negligible,
+    } = plan;
+    for _attempt in 0..6 {
+        sink.reset(n_hi);
+        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, sink);
+        let available = end.count;
+        let rms = end.rms_sq.sqrt();
+        if let TermRule::Tolerance(_) = rule {
+            // The last computed terms must be negligible, or we have not gone far enough.
+            if !end.converged && rms > 0.0 {
+                n_hi = n_hi + n_hi / 2 + 50;
+                continue;
+            }
+        }
+        // Any NaN or ∞ among the outputs propagates into these sums.
+        if !(end.rms_sq.is_finite() && end.finite_check.is_finite()) {
+            return Err(non_finite_coefficients(x, m));
+        }
+        // Keep `terms`; the tail Σ_{i ≥ terms} bound(i) is summed from the end.
         let floor = min_terms.min(available).max(1);
-        let terms = match rule {
+        let (terms, tail) = match rule {
             TermRule::Tolerance(t) => {
                 let limit = t * rms;
                 let (mut acc, mut cut) = (0.0, floor);
                 for i in (floor..available).rev() {
-                    let bound = (i as f64 + 1.5) * recorded(i).map_or(0.0, |h| h[0]).sqrt();
+                    let bound = sink.bound(i);
                     if acc + bound > limit {
                         cut = i + 1;
                         break;
                     }
                     acc += bound;
                 }
-                cut
+                (cut, acc)
             }
-            TermRule::Wiscombe => n_w.clamp(1, available.max(1)),
-            TermRule::Fixed(n) => n.clamp(1, available.max(1)),
+            TermRule::Wiscombe | TermRule::Fixed(_) => {
+                let keep = match rule {
+                    TermRule::Fixed(n) => n,
+                    _ => n_w,
+                }
+                .clamp(1, available.max(1));
+                (keep, (keep..available).map(|i| sink.bound(i)).sum::<f64>())
+            }
         };
-        let at_cut = if terms >= available {
-            running
-        } else {
-            *recorded(terms - 1).unwrap_or(&running)
-        };
-        let x2 = x * x;
-        let back = Complex64::new(at_cut[3], at_cut[4]);
-        result = Some(Ok(finish(x2, at_cut[1], at_cut[2], back, at_cut[5])));
-        break;
+        return Ok(Cut {
+            terms,
+            available,
+            tail,
+        });
     }
-    if history.capacity() > RETAINED_TERMS {
-        history = Vec::new();
-    }
-    BUFFERS.with(|cell| cell.borrow_mut().history = history);
-    result.unwrap_or_else(|| {
-        Err(GlareError::NoConvergence {
-            what: "Mie series".into(),
-            detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
-        })
+    Err(GlareError::NoConvergence {
+        what: "Mie series".into(),
+        detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
     })
 }
 
@@ -295,6 +357,11 @@ pub const X_MAX: f64 = 1e6;
 /// Receives each term of the coefficient loop (stored for [`coefficients`], or summed into the
 /// efficiencies for [`sphere_efficiencies`]). `s` = 2(|a_n|² + |b_n|²).
 trait TermSink {
+    /// Starts over for an attempt computing up to `n_hi` terms.
+    fn reset(&mut self, n_hi: usize);
+    /// (n + ½)√(2(|a_n|² + |b_n|²)) of the term at index i (n = i + 1), the per-term bound on
+    /// |S| (0 where the sink needs no cut).
+    fn bound(&self, i: usize) -> f64;
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
@@ -336,6 +403,14 @@ impl Raw {
 }
 
 impl TermSink for Raw {
+    fn reset(&mut self, n_hi: usize) {
+        *self = Raw::with_capacity(n_hi);
+    }
+
+    fn bound(&self, i: usize) -> f64 {
+        self.bounds[i]
+    }
+
     #[inline(always)]
     fn push(
         &mut self,
@@ -446,15 +521,7 @@ fn coefficient_loop<S: TermSink>(
     BUFFERS.with(|cell| {
         let mut guard = cell.borrow_mut();
         let bufs = &mut *guard;
-        #[cfg(target_arch = "x86_64")]
-        let end = if has_fma() {
-            // SAFETY: FMA support was detected at run time.
-            unsafe { coefficient_loop_fma(x, m, n_max, min_terms, negligible, bufs, sink) }
-        } else {
-            coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let end = coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink);
+        let end = coefficient_loop_fused(x, m, n_max, min_terms, negligible, bufs, sink);
         // Keep at most ~6 MB per thread between calls (a sphere of x = 1e6 needs ~80 MB once).
         if n_max > RETAINED_TERMS {
             let history = std::mem::take(&mut bufs.history);
@@ -467,18 +534,17 @@ fn coefficient_loop<S: TermSink>(
     })
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma")]
-unsafe fn coefficient_loop_fma<S: TermSink>(
-    x: f64,
-    m: Complex64,
-    n_max: usize,
-    min_terms: usize,
-    negligible: f64,
-    bufs: &mut SweepBuffers,
-    sink: &mut S,
-) -> LoopEnd {
-    coefficient_loop_dispatch(x, m, n_max, min_terms, negligible, bufs, sink)
+crate::simd::fma_dispatch! {
+    /// [`coefficient_loop_dispatch`] compiled with FMA where the CPU has it.
+    fn coefficient_loop_fused<S: TermSink>(
+        x: f64,
+        m: Complex64,
+        n_max: usize,
+        min_terms: usize,
+        negligible: f64,
+        bufs: &mut SweepBuffers,
+        sink: &mut S,
+    ) -> LoopEnd => coefficient_loop_dispatch
 }
 
 #[inline(always)]
@@ -517,22 +583,14 @@ fn complex_loop_body<S: TermSink>(
         &mut bufs.rho_z[..=n_max],
         &mut bufs.diff[..=n_max],
     );
-    sweep(x, Some(m), n_max, rho_x, rho_z, diff);
+    pair_sweep(x, m, n_max, rho_x, rho_z, diff);
     let mut end = LoopEnd {
         count: 0,
         rms_sq: 0.0,
         finite_check: 0.0,
         converged: false,
     };
-    let one = Complex64::new(1.0, 0.0);
-    let m_inv = m.inv();
-    let delta = (one - m) * m_inv; // 1/m − 1
-    let inv_m2_minus_1 = delta * (delta + 2.0); // 1/m² − 1
-    let m_minus_1 = m - one;
-    let m_minus_inv_m = m_minus_1 * (m + one) * m_inv; // m − 1/m = (m − 1)(m + 1)/m
-    let inv_z = RecipComplex::of_product(m, x).value(); // 1/(mx)
-    let inv_mz = RecipComplex::of_product(m * m, x).value(); // 1/(m² x)
-    let x_inv = RecipReal::new(x);
+    let c = Index::new(x, m);
     let neg_sq = negligible * negligible;
     // ψ_n by the ratios (see `riccati::psi_chi`), χ_n upward.
     let (sin_x, cos_x) = x.sin_cos();
@@ -546,29 +604,13 @@ fn complex_loop_body<S: TermSink>(
         }
         psi *= rho_x[n - 1];
         let nf = n as f64;
-        let n_x = x_inv.times(nf);
-        let n1_x = x_inv.times(nf + 1.0);
-        // Bohren & Huffman (4.88) with D_n(z) = (n+1)/z − ρ_n(z), ρ_n = ψ_{n+1}/ψ_n:
-        // U = D_n(mx)/m + n/x, V = m D_n(mx) + n/x, and with ψ_{n−1} = ψ_n (D_n(x) + n/x)
-        //   Uψ_n − ψ_{n−1} = ψ_n [D_n(mx)/m − D_n(x)] = ψ_n [(n+1)(1/m² − 1)/x + Δ_n − (1/m − 1)ρ_n(mx)]
-        //   Vψ_n − ψ_{n−1} = ψ_n [m D_n(mx) − D_n(x)] = ψ_n [Δ_n − (m − 1)ρ_n(mx)]
-        // (Δ_n = ρ_n(x) − ρ_n(mx)): the (n+1)/x terms that cancel at small x and the O(m − 1)
-        // differences near m = 1 are taken out analytically.
-        // ρ/m = ρ + (1/m − 1)ρ and mρ = ρ + (m − 1)ρ: two complex products per n.
-        let rho = rho_z[n];
-        let t_delta = delta * rho;
-        let t_m = m_minus_1 * rho;
-        let u = inv_mz * (nf + 1.0) - rho - t_delta + n_x;
-        let v = n_x + n1_x - rho - t_m;
-        let num_a = inv_m2_minus_1 * n1_x + diff[n] - t_delta;
-        let num_b = diff[n] - t_m;
-        let (a, abs_a, inv_den_a) = ratio_and_absorption(num_a * psi, u * chi - chi_prev);
-        let (b, abs_b, inv_den_b) = ratio_and_absorption(num_b * psi, v * chi - chi_prev);
+        let [num_a, den_a, num_b, den_b, d_mx] = c.parts(nf, rho_z[n], diff[n], psi, chi, chi_prev);
+        let (a, abs_a, inv_den_a) = ratio_and_absorption(num_a, den_a);
+        let (b, abs_b, inv_den_b) = ratio_and_absorption(num_b, den_b);
         // a_n − b_n without the cancellation of the difference (a ≈ b when m → 1):
         // A_b B_a − A_a B_b = (m − 1/m) D_n(mx) (ψ_{n−1}χ_n − ψ_nχ_{n−1}) and the Riccati–Bessel
         // Wronskian ψ_{n−1}χ_n − ψ_nχ_{n−1} = 1, so a_n − b_n = i (m − 1/m) D_n(mx)/(den_a den_b).
-        let d_mx = inv_z * (nf + 1.0) - rho;
-        let a_minus_b = Complex64::new(0.0, 1.0) * m_minus_inv_m * d_mx * inv_den_a * inv_den_b;
+        let a_minus_b = Complex64::new(0.0, 1.0) * c.m_minus_inv_m * d_mx * inv_den_a * inv_den_b;
         let (a2, b2) = (a.norm_sqr(), b.norm_sqr());
         let s = 2.0 * (a2 + b2);
         sink.push(n, a, b, abs_a, abs_b, a_minus_b, s);
@@ -580,49 +622,58 @@ fn complex_loop_body<S: TermSink>(
             end.converged = true;
             break;
         }
-        let chi_next = x_inv.times(2.0 * nf + 1.0) * chi - chi_prev;
+        let chi_next = c.x_inv.times(2.0 * nf + 1.0) * chi - chi_prev;
         chi_prev = chi;
         chi = chi_next;
     }
     end
 }
 
-/// Constants of the real-m algebra (see `real_loop_body`).
+/// Constants of the Bohren & Huffman algebra of both loops, for real (`T = f64`, the blocked
+/// loop) or complex m.
 #[derive(Clone, Copy)]
-struct RealIndex {
-    delta: f64,
-    inv_m2_minus_1: f64,
-    m_minus_1: f64,
-    m_minus_inv_m: f64,
-    inv_z: f64,
-    inv_mz: f64,
-    x_inv: RecipReal,
+struct Index<T> {
+    delta: T,
+    inv_m2_minus_1: T,
+    m_minus_1: T,
+    m_minus_inv_m: T,
+    inv_z: T,
+    inv_mz: T,
+    x_inv: Recip<f64>,
 }
 
-impl RealIndex {
-    fn new(x: f64, m: f64) -> RealIndex {
-        let delta = (1.0 - m) / m; // 1/m − 1
-        RealIndex {
+impl<T: Scalar> Index<T> {
+    fn new(x: f64, m: T) -> Index<T> {
+        let one = T::real(1.0);
+        let delta = (one - m) / m; // 1/m − 1
+        Index {
             delta,
             inv_m2_minus_1: delta * (delta + 2.0), // 1/m² − 1
-            m_minus_1: m - 1.0,
-            m_minus_inv_m: (m - 1.0) * (m + 1.0) / m, // m − 1/m
-            inv_z: RecipReal::of_product(m, x).value(), // 1/(mx)
-            inv_mz: RecipReal::of_product(m * m, x).value(), // 1/(m² x)
-            x_inv: RecipReal::new(x),
+            m_minus_1: m - one,
+            m_minus_inv_m: (m - one) * (m + one) / m, // m − 1/m
+            inv_z: Recip::of_product(m, x).value(),   // 1/(mx)
+            inv_mz: Recip::of_product(m * m, x).value(), // 1/(m² x)
+            x_inv: Recip::<f64>::new(x),
         }
     }
 
     /// The BH parts A_a, B_a, A_b, B_b (a_n = A_a/(A_a − iB_a), b_n likewise) and D_n(mx), from
-    /// ρ_n(mx), Δ_n, ψ_n, χ_n, χ_{n−1}: the algebra of `complex_loop_body` with real numbers.
+    /// ρ_n(mx), Δ_n, ψ_n, χ_n, χ_{n−1}. Bohren & Huffman (4.88) with D_n(z) = (n+1)/z − ρ_n(z),
+    /// ρ_n = ψ_{n+1}/ψ_n: U = D_n(mx)/m + n/x, V = m D_n(mx) + n/x, and with
+    /// ψ_{n−1} = ψ_n (D_n(x) + n/x)
+    ///   Uψ_n − ψ_{n−1} = ψ_n [D_n(mx)/m − D_n(x)] = ψ_n [(n+1)(1/m² − 1)/x + Δ_n − (1/m − 1)ρ_n(mx)]
+    ///   Vψ_n − ψ_{n−1} = ψ_n [m D_n(mx) − D_n(x)] = ψ_n [Δ_n − (m − 1)ρ_n(mx)]
+    /// (Δ_n = ρ_n(x) − ρ_n(mx)): the (n+1)/x terms that cancel at small x and the O(m − 1)
+    /// differences near m = 1 are taken out analytically. ρ/m = ρ + (1/m − 1)ρ and
+    /// mρ = ρ + (m − 1)ρ: two products per n.
     #[inline(always)]
-    fn parts(&self, nf: f64, rho: f64, diff: f64, psi: f64, chi: f64, chi_prev: f64) -> [f64; 5] {
+    fn parts(&self, nf: f64, rho: T, diff: T, psi: f64, chi: f64, chi_prev: f64) -> [T; 5] {
         let n_x = self.x_inv.times(nf);
         let n1_x = self.x_inv.times(nf + 1.0);
         let t_delta = self.delta * rho;
         let t_m = self.m_minus_1 * rho;
         let u = self.inv_mz * (nf + 1.0) - rho - t_delta + n_x;
-        let v = n_x + n1_x - rho - t_m;
+        let v = T::real(n_x + n1_x) - rho - t_m;
         let num_a = self.inv_m2_minus_1 * n1_x + diff - t_delta;
         let num_b = diff - t_m;
         let d_mx = self.inv_z * (nf + 1.0) - rho;
@@ -646,7 +697,7 @@ fn products_in_range(d2a: f64, d2b: f64) -> bool {
 /// a = A(A + iB)/(A² + B²); a − b = i(m − 1/m) D_n(mx) (A_a + iB_a)(A_b + iB_b)/(|den_a|²|den_b|²)
 /// (as in `complex_loop_body`).
 #[inline(always)]
-fn real_coefficients_fast(c: &RealIndex, p: [f64; 5]) -> [f64; 8] {
+fn real_coefficients_fast(c: &Index<f64>, p: [f64; 5]) -> [f64; 8] {
     let [a_a, b_a, a_b, b_b, d_mx] = p;
     let d2a = a_a * a_a + b_a * b_a;
     let d2b = a_b * a_b + b_b * b_b;
@@ -666,7 +717,7 @@ fn real_coefficients_fast(c: &RealIndex, p: [f64; 5]) -> [f64; 8] {
 }
 
 /// The same, scaled (rare: χ_n near its limit, or ψ_n near a zero).
-fn real_coefficients_scaled(c: &RealIndex, p: [f64; 5]) -> (Complex64, Complex64, Complex64) {
+fn real_coefficients_scaled(c: &Index<f64>, p: [f64; 5]) -> (Complex64, Complex64, Complex64) {
     let [a_a, b_a, a_b, b_b, d_mx] = p;
     let re = |v: f64| Complex64::new(v, 0.0);
     let (a, _, inv_den_a) = ratio_and_absorption(re(a_a), re(b_a));
@@ -706,8 +757,8 @@ fn real_loop_body<S: TermSink>(
         &mut bufs.rho_z_real[..=n_max],
         &mut bufs.diff_real[..=n_max],
     );
-    sweep_real(x, m, n_max, rho_x, rho_z, diff);
-    let c = RealIndex::new(x, m);
+    pair_sweep(x, m, n_max, rho_x, rho_z, diff);
+    let c = Index::new(x, m);
     let mut end = LoopEnd {
         count: 0,
         rms_sq: 0.0,
@@ -802,88 +853,42 @@ fn term_bound(n: usize, a: Complex64, b: Complex64) -> f64 {
 /// number of terms set by `rule`.
 pub fn coefficients(x: f64, m: Complex64, rule: TermRule) -> Result<Coefficients> {
     check_domain(x, m)?;
-    let TermPlan {
-        n_w,
-        mut n_hi,
-        min_terms,
-        negligible,
-    } = TermPlan::new(x, rule)?;
-    for _attempt in 0..6 {
-        let mut raw = Raw::with_capacity(n_hi);
-        let end = coefficient_loop(x, m, n_hi, min_terms, negligible, &mut raw);
-        let available = raw.a.len();
-        let rms = end.rms_sq.sqrt();
-        if let TermRule::Tolerance(_) = rule {
-            // The last computed terms must be negligible, or we have not gone far enough.
-            if !end.converged && rms > 0.0 {
-                n_hi = n_hi + n_hi / 2 + 50;
-                continue;
-            }
-        }
-        // Keep `terms`; the tail Σ_{i ≥ terms} bounds[i] is summed from the end.
-        let floor = min_terms.min(available).max(1);
-        let (terms, tail) = match rule {
-            TermRule::Tolerance(t) => {
-                let limit = t * rms;
-                let (mut acc, mut cut) = (0.0, floor);
-                for i in (floor..available).rev() {
-                    if acc + raw.bounds[i] > limit {
-                        cut = i + 1;
-                        break;
-                    }
-                    acc += raw.bounds[i];
-                }
-                (cut, acc)
-            }
-            TermRule::Wiscombe | TermRule::Fixed(_) => {
-                let keep = match rule {
-                    TermRule::Fixed(n) => n,
-                    _ => n_w,
-                }
-                .clamp(1, available.max(1));
-                let rest = raw.bounds.get(keep..).unwrap_or(&[]);
-                (keep, rest.iter().sum::<f64>())
-            }
-        };
-        let kept_sum = (raw.bound_sum - tail).max(0.0);
-        // Rounding: a_n, b_n carry relative errors growing like √n·ε from the recurrences
-        // (measured against mpmath), and the angle sum adds ε per term, so the error of S is
-        // bounded by ~3ε√N Σ_n (n + ½)(|a_n| + |b_n|) (checked at every reference case).
-        let eps = f64::EPSILON;
-        let rounding = 3.0 * eps * (terms as f64).sqrt() * kept_sum;
-        let mut coeffs = Coefficients {
-            x,
-            m,
-            a: raw.a,
-            b: raw.b,
-            absorption_a: raw.absorption_a,
-            absorption_b: raw.absorption_b,
-            a_minus_b: raw.a_minus_b,
-            wiscombe_terms: n_w,
-            rule,
-            tail_bound: tail,
-            rounding_bound: rounding,
-        };
-        if available == 0 {
-            // |χ_1| ≥ 1e150 cannot happen for x ≥ X_MIN; keep one zero term for safety.
-            coeffs.a = vec![Complex64::new(0.0, 0.0)];
-            coeffs.b = vec![Complex64::new(0.0, 0.0)];
-            coeffs.absorption_a = vec![0.0];
-            coeffs.absorption_b = vec![0.0];
-            coeffs.a_minus_b = vec![Complex64::new(0.0, 0.0)];
-        }
-        coeffs.truncate(terms);
-        // Any NaN or ∞ among the kept values propagates into these sums.
-        let finite = raw.bound_sum.is_finite() && end.finite_check.is_finite();
-        if !finite {
-            return Err(non_finite_coefficients(x, m));
-        }
-        return Ok(coeffs);
+    let plan = TermPlan::new(x, rule)?;
+    let n_w = plan.n_w;
+    let mut raw = Raw::with_capacity(0);
+    let Cut {
+        terms,
+        available,
+        tail,
+    } = run_and_cut(x, m, rule, plan, &mut raw)?;
+    let kept_sum = (raw.bound_sum - tail).max(0.0);
+    // Rounding: a_n, b_n carry relative errors growing like √n·ε from the recurrences
+    // (measured against mpmath), and the angle sum adds ε per term, so the error of S is
+    // bounded by ~3ε√N Σ_n (n + ½)(|a_n| + |b_n|) (checked at every reference case).
+    let rounding = 3.0 * f64::EPSILON * (terms as f64).sqrt() * kept_sum;
+    let mut coeffs = Coefficients {
+        x,
+        m,
+        a: raw.a,
+        b: raw.b,
+        absorption_a: raw.absorption_a,
+        absorption_b: raw.absorption_b,
+        a_minus_b: raw.a_minus_b,
+        wiscombe_terms: n_w,
+        rule,
+        tail_bound: tail,
+        rounding_bound: rounding,
+    };
+    if available == 0 {
+        // |χ_1| ≥ 1e150 cannot happen for x ≥ X_MIN; keep one zero term for safety.
+        coeffs.a = vec![Complex64::new(0.0, 0.0)];
+        coeffs.b = vec![Complex64::new(0.0, 0.0)];
+        coeffs.absorption_a = vec![0.0];
+        coeffs.absorption_b = vec![0.0];
+        coeffs.a_minus_b = vec![Complex64::new(0.0, 0.0)];
     }
-    Err(GlareError::NoConvergence {
-        what: "Mie series".into(),
-        detail: format!("tail not below tolerance by n = {n_hi} at x = {x}, m = {m}"),
-    })
+    coeffs.truncate(terms);
+    Ok(coeffs)
 }
 
 /// Read access only: every per-term array has `terms()` entries (n = 1 … terms at index n − 1),

@@ -23,9 +23,12 @@
 //! - Terms: by default until the tail bound is below 1e-17 of the rms amplitude, never fewer
 //!   than Wiscombe's N ([`TermRule`]); the result reports the count and an error estimate
 //!   (tail bound + rounding bound 3ε√N Σ(n+½)(|a_n|+|b_n|), checked against mpmath).
-//! - Real m (Im m = 0) takes a real form of the same sweep and algebra (real divisions, one per
-//!   term for a_n, b_n, a_n − b_n; the per-term algebra vectorised block by block); it agrees with
-//!   the complex form to rounding (tests/mie_fast_path.rs).
+//! - One numerical core for real and complex m: the downward ratio sweeps and the double-double
+//!   1/z (also Debye's) are generic over f64 and Complex64 (`riccati::Scalar`, `Recip<T>`), and
+//!   so is the Bohren & Huffman algebra. Real m (Im m = 0) runs it with real divisions, one per
+//!   term for a_n, b_n, a_n − b_n, the per-term algebra vectorised block by block; it agrees
+//!   with the complex form to rounding (tests/mie_fast_path.rs). The hot loops are compiled
+//!   with FMA where the CPU has it (`simd::fma_dispatch!`, same results either way).
 //! - [`sphere_efficiencies`]: the Q's of one sphere with the sums fused into the coefficient loop
 //!   and nothing stored, bit for bit `efficiencies(&coefficients(..))` (for many sizes).
 //! - Accuracy against the 40-digit mpmath reference (tests/mie_reference.rs): max over angles
@@ -43,7 +46,7 @@ pub mod bench;
 mod coefficients;
 mod efficiencies;
 pub(crate) mod kernel;
-mod riccati;
+pub(crate) mod riccati;
 
 pub use amplitudes::{amplitude_sums, angular_functions, simd_kernel_name, FLOPS_PER_TERM_ANGLE};
 pub use coefficients::{
@@ -57,6 +60,7 @@ pub use riccati::{
 };
 
 use crate::error::{GlareError, Result};
+use crate::units::cosine_deg;
 use num_complex::Complex64;
 
 /// Amplitudes at a list of scattering angles.
@@ -91,24 +95,10 @@ pub fn check_angles(angles_deg: &[f64]) -> Result<()> {
     Ok(())
 }
 
-/// μ = cos θ for θ in degrees.
-/// Reduced to |argument| ≤ 45° first (90 − θ and 180 − θ are exact in floating point there), so
-/// the rounding of θ·π/180 moves the angle by at most ε·45°.
-fn cosine_deg(theta_deg: f64) -> f64 {
-    use crate::units::deg_to_rad;
-    if theta_deg <= 45.0 {
-        deg_to_rad(theta_deg).cos()
-    } else if theta_deg <= 135.0 {
-        deg_to_rad(90.0 - theta_deg).sin()
-    } else {
-        -deg_to_rad(180.0 - theta_deg).cos()
-    }
-}
-
 /// S1, S2 of a coefficient set at any list of angles (degrees, 0…180).
 pub fn amplitudes(c: &Coefficients, angles_deg: &[f64]) -> Result<Amplitudes> {
     check_angles(angles_deg)?;
-    let mu: Vec<f64> = angles_deg.iter().map(|&t| cosine_deg(t)).collect();
+    let mu: Vec<f64> = angles_deg.iter().copied().map(cosine_deg).collect();
     let sums = amplitudes::amplitude_sums_with_difference(c.a(), c.b(), c.a_minus_b(), &mu);
     let (mut s1, mut s2): (Vec<Complex64>, Vec<Complex64>) = sums.into_iter().unzip();
     // Exact backscatter from a_n − b_n: S1(π) = −S2(π) = Σ (2n+1)/2 (−1)^{n+1} (a_n − b_n)
