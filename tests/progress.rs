@@ -185,3 +185,45 @@ fn a_scene_reports_its_wave_images_and_a_go_only_scene_none() {
         "GO only: no image work"
     );
 }
+
+#[test]
+fn orders_wave_answer_reports_progress_and_matches_the_untracked_call() {
+    use glare::geometry::{LightPosition, Side};
+    use glare::go::GoOptions;
+    use glare::study::orders::{orders_at_light, orders_at_light_tracked, WaveQuery};
+    let options = GoOptions {
+        pmax: 4,
+        threshold: 1e-3,
+        divergence_tolerance_deg: 0.1,
+    };
+    let query = WaveQuery {
+        wavelength_nm: 632.0,
+        diameter_mm: 0.05,
+        half_aperture_deg: 3.6,
+        medium: "water-iapws".into(),
+        surrounding: "air".into(),
+        temperature_c: 20.0,
+        pmax: 2,
+        threshold: 1e-3,
+    };
+    let m = 1.331_765_821_509_403;
+    let light = LightPosition::new(95.0, 45.0, Side::Right).unwrap();
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    let tracked = orders_at_light_tracked(
+        m,
+        &light,
+        None,
+        &options,
+        String::new(),
+        Some(&query),
+        &tracker,
+    )
+    .unwrap();
+    let total = check_calls(&calls.into_inner().unwrap());
+    assert!(total > 0);
+    let plain = orders_at_light(m, &light, None, &options, String::new(), Some(&query)).unwrap();
+    let (a, b) = (tracked.wave.unwrap(), plain.wave.unwrap());
+    assert_eq!(a.visible_orders, b.visible_orders);
+    assert_eq!(a.orders.len(), b.orders.len());
+}

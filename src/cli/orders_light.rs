@@ -48,7 +48,19 @@ pub fn run(
             threshold: args.threshold,
         }),
     };
-    let result = lib::orders_at_light(m, &light, cap.as_ref(), options, model, query.as_ref())?;
+    // the wave answer at large x takes minutes: a bar on a terminal (hidden otherwise)
+    let bar = super::progress::bar(false, "angles");
+    let tracker = super::progress::tracker(&bar);
+    let result = lib::orders_at_light_tracked(
+        m,
+        &light,
+        cap.as_ref(),
+        options,
+        model,
+        query.as_ref(),
+        &tracker,
+    )?;
+    bar.finish_and_clear();
     let plot_uv = args.plot_uv.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot_uv {
         // --index gives no wavelength: the glare points are drawn in the colour of 550 nm

@@ -421,16 +421,38 @@ pub fn orders_at_light(
     model: String,
     wave: Option<&WaveQuery>,
 ) -> Result<OrdersAtLight> {
+    orders_at_light_tracked(
+        m,
+        light,
+        cap,
+        options,
+        model,
+        wave,
+        &crate::progress::Silent,
+    )
+}
+
+/// [`orders_at_light`] reporting the wave answer's amplitude evaluations to `progress`.
+pub fn orders_at_light_tracked(
+    m: f64,
+    light: &crate::geometry::LightPosition,
+    cap: Option<&crate::geometry::SphericalCap>,
+    options: &GoOptions,
+    model: String,
+    wave: Option<&WaveQuery>,
+    progress: &dyn crate::progress::Progress,
+) -> Result<OrdersAtLight> {
     let placed = crate::rig::glare_points(m, light, cap, options)?;
     let wave = match wave {
         None => None,
         Some(query) => {
             let go_points: Vec<GlarePoint> =
                 placed.glare_points.iter().map(|g| g.go.clone()).collect();
-            Some(wave_comparison(
+            Some(wave_comparison_tracked(
                 query,
                 placed.scattering_angle_deg,
                 &go_points,
+                progress,
             )?)
         }
     };
