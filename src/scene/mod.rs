@@ -178,6 +178,21 @@ pub struct StudySettings {
     pub visibility_threshold: f64,
 }
 
+impl StudySettings {
+    /// The azimuths of the order map, validated (`study.map_theta_deg`, at most
+    /// [`limits::MAX_MAP_POINTS`] points).
+    pub fn map_thetas(&self) -> Result<Vec<f64>> {
+        let [start, stop, step] = self.map_theta_deg;
+        limits::angle_grid(
+            "study.map_theta_deg",
+            start,
+            stop,
+            step,
+            limits::MAX_MAP_POINTS,
+        )
+    }
+}
+
 /// What a scene asks to be computed. GO glare points are cheap and always computed; the
 /// wave-optics images (Mie + Debye orders through the lens) and the plots only when asked.
 #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
@@ -351,14 +366,7 @@ impl Scene {
         for (i, &t) in self.study.theta_sweep_deg.iter().enumerate() {
             limits::azimuth_deg(&format!("study.theta_sweep_deg[{i}]"), t)?;
         }
-        let [start, stop, step] = self.study.map_theta_deg;
-        limits::angle_grid(
-            "study.map_theta_deg",
-            start,
-            stop,
-            step,
-            limits::MAX_MAP_POINTS,
-        )?;
+        self.study.map_thetas()?;
         limits::go_pmax("study.pmax", self.study.pmax)?;
         limits::visibility_threshold(
             "study.visibility_threshold",

@@ -13,7 +13,7 @@ use crate::error::{GlareError, Result};
 use crate::glare::{initial_quadrature, ImageSetup, Lens};
 use crate::hierarchy::{self, Model, Sphere, COSTS};
 use crate::mie;
-use crate::scene::{limits, Media, Scene};
+use crate::scene::{Media, Scene};
 use crate::units::size_parameter;
 use serde::Serialize;
 
@@ -176,14 +176,8 @@ pub fn plan_scene(scene: &Scene) -> Result<Plan> {
     let mut steps = Vec::new();
     let mut skipped = Vec::new();
     let mut models = Vec::new();
-    let [start, stop, step] = scene.study.map_theta_deg;
-    let map = limits::angle_grid(
-        "study.map_theta_deg",
-        start,
-        stop,
-        step,
-        limits::MAX_MAP_POINTS,
-    )?;
+    let [start, stop, _] = scene.study.map_theta_deg;
+    let map = scene.study.map_thetas()?;
     for light in &scene.lights {
         let rel = media.relative_index(scene.temperature_c, light.peak_nm)?;
         let m = rel.m_relative.re;

@@ -267,14 +267,7 @@ fn compute_light(
     let scattering_angle_deg = image_plane.scattering_angle_deg;
     let glare_points_at_azimuth = go::glare_points(m, scattering_angle_deg, options)?;
     let sweep = points_at(m, &scene.study.theta_sweep_deg, options)?;
-    let [start, stop, step] = scene.study.map_theta_deg;
-    let map_thetas = limits::angle_grid(
-        "study.map_theta_deg",
-        start,
-        stop,
-        step,
-        limits::MAX_MAP_POINTS,
-    )?;
+    let map_thetas = scene.study.map_thetas()?;
     let map = points_at(m, &map_thetas, options)?;
     let band = led_band_dispersion(
         media,
