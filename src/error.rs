@@ -30,6 +30,9 @@ pub enum GlareError {
     /// I/O with the path that failed.
     #[error("{path}: {message}")]
     Io { path: String, message: String },
+    /// A typed result that could not be turned into JSON (not a file error: nothing was written).
+    #[error("{what}: cannot serialise to JSON: {message}")]
+    Serialize { what: String, message: String },
     /// A computation that could not reach its tolerance.
     #[error("{what} did not converge: {detail}")]
     NoConvergence { what: String, detail: String },
@@ -48,6 +51,14 @@ pub enum GlareError {
 pub type Result<T> = std::result::Result<T, GlareError>;
 
 impl GlareError {
+    /// Shorthand for [`GlareError::Serialize`] of `what`.
+    pub fn serialize(what: impl Into<String>, error: impl std::fmt::Display) -> Self {
+        GlareError::Serialize {
+            what: what.into(),
+            message: error.to_string(),
+        }
+    }
+
     /// Shorthand for [`GlareError::InvalidInput`].
     pub fn invalid(
         field: impl Into<String>,

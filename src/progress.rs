@@ -8,6 +8,19 @@
 
 use std::sync::Mutex;
 
+/// Seconds above which a command prints its estimate before it starts (issue 8: "any command
+/// whose plan estimates more than about 10 s prints the estimate first").
+pub const ANNOUNCE_ABOVE_S: f64 = 10.0;
+
+/// The line to print before a computation estimated at `estimated_s`, or None when it is short.
+pub fn announcement(estimated_s: f64) -> Option<String> {
+    (estimated_s > ANNOUNCE_ABOVE_S).then(|| {
+        format!(
+            "estimated {estimated_s:.0} s (--max-seconds refuses a longer run, --quiet hides this)"
+        )
+    })
+}
+
 /// Receives the work a computation expects and finishes.
 pub trait Progress: Sync {
     /// `units` more work is expected (one pass of an adaptive rule, one more image …).

@@ -50,8 +50,17 @@ fn image_errors_fall_and_the_estimate_bounds_the_error() {
     assert!(s[3] < s[0], "{s:?}");
     assert_eq!(c.reference_wavelengths, 33);
     // report: JSON keys and a figure per sweep
-    let v = image_json(&c).unwrap();
-    for key in ["quadrature", "orders", "wavelengths", "default_run", "x"] {
+    let v = image_json(&c, "test model", None, 0.5).unwrap();
+    for key in [
+        "quadrature",
+        "orders",
+        "wavelengths",
+        "default_run",
+        "x",
+        "model",
+        "plot",
+        "elapsed_s",
+    ] {
         assert!(v.get(key).is_some(), "missing {key}");
     }
     let figs = image_figures(&c, 0.2, 632.0);
@@ -93,7 +102,7 @@ fn mie_default_cut_reaches_rounding_and_wiscombe_does_not() {
         .map(|p| p.error_s1)
         .collect();
     assert!(tail.first().unwrap() > &(1e6 * tail.last().unwrap().max(1e-300)));
-    assert!(mie_json(&c, "test").unwrap()["points"].is_array());
+    assert!(mie_json(&c, "test", 0.5).unwrap()["points"].is_array());
     assert_eq!(mie_figures(&c).len(), 2);
     assert!(mie_convergence(0.0, Complex64::new(1.33, 0.0), &angles, 12).is_err());
 }

@@ -49,7 +49,7 @@ fn shards_merged_equal_the_unsharded_run() {
     assert_eq!(s.points.len(), 6 * 2 * 2 * 2);
     let tmp = tempfile::tempdir().unwrap();
     let full = tmp.path().join("full");
-    let summary = run_sweep(&s, &full, RunOptions::default(), &|_| {}).unwrap();
+    let summary = run_sweep(&s, &full, RunOptions::default(), &glare::progress::Silent).unwrap();
     assert_eq!(summary.computed, 48);
     assert!(full.join("plots/visibility.png").exists());
     let mut dirs = Vec::new();
@@ -63,7 +63,7 @@ fn shards_merged_equal_the_unsharded_run() {
                 shard,
                 resume: false,
             },
-            &|_| {},
+            &glare::progress::Silent,
         )
         .unwrap();
         assert_eq!(r.computed, 16);
@@ -94,7 +94,7 @@ fn a_torn_run_resumed_equals_an_uninterrupted_run() {
     let s = sweep(GO_SWEEP);
     let tmp = tempfile::tempdir().unwrap();
     let full = tmp.path().join("full");
-    run_sweep(&s, &full, RunOptions::default(), &|_| {}).unwrap();
+    run_sweep(&s, &full, RunOptions::default(), &glare::progress::Silent).unwrap();
     // an interrupted run: 17 finished lines (out of order), then half a line
     let part = tmp.path().join("part");
     std::fs::create_dir_all(&part).unwrap();
@@ -109,7 +109,7 @@ fn a_torn_run_resumed_equals_an_uninterrupted_run() {
     text.push_str(&torn[..torn.len() / 2]);
     std::fs::write(part.join("points.jsonl"), text).unwrap();
     // without --resume the directory is refused
-    let msg = run_sweep(&s, &part, RunOptions::default(), &|_| {})
+    let msg = run_sweep(&s, &part, RunOptions::default(), &glare::progress::Silent)
         .unwrap_err()
         .to_string();
     assert!(msg.contains("--resume"), "{msg}");
@@ -117,18 +117,21 @@ fn a_torn_run_resumed_equals_an_uninterrupted_run() {
         shard: None,
         resume: true,
     };
-    let r = run_sweep(&s, &part, resume, &|_| {}).unwrap();
+    // the progress counts only the points still to compute, and ends at its total
+    let tracker = glare::progress::Tracker::new(|_, _| {});
+    let r = run_sweep(&s, &part, resume, &tracker).unwrap();
     assert_eq!((r.already_done, r.computed), (17, 31));
+    assert_eq!(tracker.counts(), (31, 31));
     assert_eq!(stripped(&full), stripped(&part));
     // the file ends with a newline and holds no torn line
     let text = std::fs::read_to_string(part.join("points.jsonl")).unwrap();
     assert!(text.ends_with('\n') && text.lines().count() == 48);
     // resuming a finished run computes nothing
-    let r = run_sweep(&s, &part, resume, &|_| {}).unwrap();
+    let r = run_sweep(&s, &part, resume, &glare::progress::Silent).unwrap();
     assert_eq!(r.computed, 0);
     // another sweep cannot resume this directory
     let other = sweep(&GO_SWEEP.replace("[0.0, 30.0]", "[0.0, 31.0]"));
-    assert!(run_sweep(&other, &part, resume, &|_| {}).is_err());
+    assert!(run_sweep(&other, &part, resume, &glare::progress::Silent).is_err());
 }
 
 const IMAGE_SWEEP: &str = r#"
@@ -146,7 +149,13 @@ images = true
 fn points_share_coefficients_and_carry_image_peaks() {
     let s = sweep(IMAGE_SWEEP);
     let tmp = tempfile::tempdir().unwrap();
-    let r = run_sweep(&s, tmp.path(), RunOptions::default(), &|_| {}).unwrap();
+    let r = run_sweep(
+        &s,
+        tmp.path(),
+        RunOptions::default(),
+        &glare::progress::Silent,
+    )
+    .unwrap();
     assert_eq!((r.computed, r.coefficient_sets), (3, 1));
     let v = stripped(tmp.path());
     for rec in &v {
@@ -213,13 +222,13 @@ fn a_kill_9_then_resume_gives_identical_points() {
         shard: None,
         resume: true,
     };
-    let r = run_sweep(&s, &out, resume, &|_| {}).unwrap();
+    let r = run_sweep(&s, &out, resume, &glare::progress::Silent).unwrap();
     assert!(
         r.already_done >= 2 && r.already_done + r.computed == 8,
         "{r:?}"
     );
     let full = tmp.path().join("full");
-    run_sweep(&s, &full, RunOptions::default(), &|_| {}).unwrap();
+    run_sweep(&s, &full, RunOptions::default(), &glare::progress::Silent).unwrap();
     assert_eq!(stripped(&full), stripped(&out));
 }
 

@@ -136,12 +136,13 @@ impl Timer {
     }
 }
 
-/// Seconds above which a command prints its plan's estimate before starting.
-pub const ANNOUNCE_ABOVE_S: f64 = 10.0;
-
-/// Prints "estimated … s" on stderr when the estimate is above [`ANNOUNCE_ABOVE_S`].
-pub fn announce_estimate(estimated_s: f64) {
-    if estimated_s > ANNOUNCE_ABOVE_S {
-        eprintln!("plan: estimated {estimated_s:.0} s (glare plan shows the steps; --max-seconds refuses)");
-    }
+/// `--max-seconds` and `--quiet` of every command that can run long.
+#[derive(Args, Debug, Clone)]
+pub struct CostArgs {
+    /// Refuse (exit 2) a run estimated above this many seconds, naming cheaper choices.
+    #[arg(long)]
+    pub max_seconds: Option<f64>,
+    /// No estimate and no progress bar on stderr.
+    #[arg(long)]
+    pub quiet: bool,
 }

@@ -1,12 +1,11 @@
 //! `glare convergence`: error against number of terms and against run time, so a user can pick
 //! speed or accuracy knowingly.
 
-use super::common::{parse_angles, print_json, write_atomic, SphereArgs, Timer};
+use super::common::{parse_angles, print_json, write_atomic, CostArgs, SphereArgs, Timer};
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use glare::study::convergence::mie_convergence;
+use glare::study::convergence as lib;
 use glare::{plot, report};
-use serde_json::json;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -50,6 +49,8 @@ pub struct ConvergenceMieArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: ConvergenceArgs) -> Result<()> {
@@ -64,7 +65,11 @@ fn run_mie(args: ConvergenceMieArgs) -> Result<()> {
     let timer = Timer::start();
     let sphere = args.sphere.resolve()?;
     let angles = parse_angles("angles", &args.angles)?;
-    let result = mie_convergence(sphere.x, sphere.m, &angles, args.points)?;
+    let estimate = lib::mie_convergence_estimate(sphere.x, angles.len(), args.points)?;
+    let estimated_s = estimate.checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "terms");
+    let result = lib::mie_convergence_tracked(sphere.x, sphere.m, &angles, args.points, &tracker)?;
+    bar.finish_and_clear();
     if let Some(path) = &args.plot {
         let figures = report::convergence::mie_figures(&result);
         let bytes = plot::render_grid(&figures, 2, (1600, 650), plot::format_from_path(path)?)?;
@@ -72,9 +77,11 @@ fn run_mie(args: ConvergenceMieArgs) -> Result<()> {
     }
     let elapsed = timer.elapsed_s();
     if args.json {
-        let mut v = report::convergence::mie_json(&result, &sphere.model)?;
-        v["elapsed_s"] = json!(elapsed);
-        print_json(&v)
+        print_json(&report::convergence::mie_json(
+            &result,
+            &sphere.model,
+            elapsed,
+        )?)
     } else {
         print!("{}", report::convergence::mie_table(&result, &sphere.model));
         println!("  ({elapsed:.2} s)");

@@ -2,31 +2,30 @@
 //! run, versus quadrature points, Debye orders and wavelength samples of an LED spectrum, each
 //! with its run time (computed in `glare::study::convergence`).
 
-use super::common::{print_json, write_atomic, MediumArgs, Timer};
-use anyhow::{bail, Result};
+use super::common::{print_json, write_atomic, CostArgs, MediumArgs, Timer};
+use anyhow::Result;
 use clap::Args;
-use glare::glare::w_grid;
-use glare::spectrum::SpectralCurve;
-use glare::study::convergence::{image_convergence, ImageConvergenceRequest};
-use glare::{plot, report, GlareError};
-use serde_json::json;
+use glare::scene::paper;
+use glare::study::convergence::{self as lib, ImageConvergenceRequest};
+use glare::study::image::parse_w_range;
+use glare::{plot, report};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct ConvergenceImageArgs {
     /// Scattering angle θ0 of the light, degrees.
-    #[arg(long, default_value_t = 95.0)]
+    #[arg(long, default_value_t = paper::AZIMUTH_DEG)]
     pub theta: f64,
     /// Droplet diameter in mm.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = paper::DIAMETER_MM)]
     pub diameter_mm: f64,
     /// Vacuum wavelength in nm (the LED peak for the spectral sweep).
-    #[arg(long, default_value_t = 632.0)]
+    #[arg(long, default_value_t = paper::RED_PEAK_NM)]
     pub wavelength: f64,
     #[command(flatten)]
     pub medium: MediumArgs,
     /// Lens half-aperture angle b/l in degrees.
-    #[arg(long, default_value_t = 3.6)]
+    #[arg(long, default_value_t = paper::HALF_APERTURE_DEG)]
     pub half_aperture_deg: f64,
     /// Image coordinates w as start:stop:step.
     #[arg(long, default_value = "-1.2:1.2:0.0024", allow_hyphen_values = true)]
@@ -35,7 +34,7 @@ pub struct ConvergenceImageArgs {
     #[arg(long, default_value_t = 20)]
     pub max_order: usize,
     /// FWHM (nm) of the LED (Ohno 2005 model) centred on --wavelength for the spectral sweep.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = lib::DEFAULT_LED_FWHM_NM)]
     pub fwhm: f64,
     /// An LED spectrum (CSV wavelength_nm,value) instead of the Ohno model.
     #[arg(long)]
@@ -49,22 +48,14 @@ pub struct ConvergenceImageArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
-}
-
-fn parse_w(text: &str) -> Result<Vec<f64>> {
-    let nums: Option<Vec<f64>> = text.split(':').map(|p| p.trim().parse().ok()).collect();
-    match nums.as_deref() {
-        Some([a, b, c]) => Ok(w_grid(*a, *b, *c)?),
-        _ => bail!(GlareError::invalid(
-            "w-range",
-            text,
-            "start:stop:step, e.g. -1.2:1.2:0.0024"
-        )),
-    }
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: ConvergenceImageArgs) -> Result<()> {
     let timer = Timer::start();
+    let (spectrum, spectrum_text) =
+        lib::led_spectrum(args.spectrum.as_deref(), args.wavelength, args.fwhm)?;
     let request = ImageConvergenceRequest {
         theta_deg: args.theta,
         diameter_mm: args.diameter_mm,
@@ -73,47 +64,36 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         surrounding: args.medium.surrounding.clone(),
         temperature_c: args.medium.temperature,
         half_aperture_deg: args.half_aperture_deg,
-        w: parse_w(&args.w_range)?,
+        w: parse_w_range(&args.w_range)?,
         max_order: args.max_order,
-        spectrum: match &args.spectrum {
-            Some(path) => SpectralCurve::from_csv_file(path)?,
-            None => SpectralCurve::led_ohno(args.wavelength, args.fwhm)?,
-        },
+        spectrum,
         max_wavelengths: args.max_wavelengths,
     };
-    let result = image_convergence(&request)?;
-    let spectrum = args
-        .spectrum
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_else(|| {
-            format!(
-                "LED (Ohno 2005) {} nm, FWHM {} nm",
-                args.wavelength, args.fwhm
-            )
-        });
+    let estimated_s = lib::image_convergence_estimate(&request)?.checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "images");
+    let result = lib::image_convergence_tracked(&request, &tracker)?;
+    bar.finish_and_clear();
     let model = report::convergence::image_model(
         &result,
         request.w.len(),
         &args.w_range,
         args.diameter_mm,
-        &spectrum,
+        &spectrum_text,
     );
     if let Some(path) = &args.plot {
         let figs = report::convergence::image_figures(&result, args.diameter_mm, args.wavelength);
         let bytes = plot::render_grid(&figs, 2, (1500, 1100), plot::format_from_path(path)?)?;
         write_atomic(path, &bytes)?;
     }
+    let plot = args.plot.as_ref().map(|p| p.display().to_string());
     if args.json {
-        let mut v = report::convergence::image_json(&result)?;
-        v["plot"] = json!(args.plot.as_ref().map(|p| p.display().to_string()));
-        v["model"] = json!(model);
-        v["elapsed_s"] = json!(timer.elapsed_s());
+        let v =
+            report::convergence::image_json(&result, &model, plot.as_deref(), timer.elapsed_s())?;
         print_json(&v)?;
     } else {
         print!("{}", report::convergence::image_table(&result, &model));
-        if let Some(path) = &args.plot {
-            println!("plot written to {}", path.display());
+        if let Some(path) = plot {
+            println!("plot written to {path}");
         }
     }
     Ok(())

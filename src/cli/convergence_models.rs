@@ -2,10 +2,10 @@
 //! corrected), one Debye order and Mie around the bows of orders p, at several x
 //! (glare::hierarchy::model_convergence), as a table, JSON and a plot.
 
-use super::common::{print_json, write_atomic, Timer};
+use super::common::{print_json, write_atomic, CostArgs, Timer};
 use anyhow::Result;
 use clap::Args;
-use glare::hierarchy::model_convergence_with;
+use glare::hierarchy::{model_convergence_estimate, model_convergence_with};
 use glare::plot;
 use glare::report::models;
 use glare::scene::text;
@@ -14,7 +14,7 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub struct ConvergenceModelsArgs {
     /// Real relative index m (default: water in air at 632 nm).
-    #[arg(long, default_value_t = 1.3317)]
+    #[arg(long, default_value_t = glare::scene::paper::WATER_IN_AIR_RED)]
     pub m: f64,
     /// Size parameters, comma-separated.
     #[arg(long, default_value = "1e3,1e4,1e5")]
@@ -34,6 +34,8 @@ pub struct ConvergenceModelsArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: ConvergenceModelsArgs) -> Result<()> {
@@ -54,12 +56,11 @@ pub fn run(args: ConvergenceModelsArgs) -> Result<()> {
         .as_deref()
         .map(plot::format_from_path)
         .transpose()?;
-    let study = model_convergence_with(args.m, &xs, &orders, window, args.points, &mut |d, n| {
-        eprintln!(
-            "convergence models: case {d}/{n} done ({:.1} s)",
-            timer.elapsed_s()
-        )
-    })?;
+    let estimate = model_convergence_estimate(&xs, &orders, args.points)?;
+    let estimated_s = estimate.checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "cases");
+    let study = model_convergence_with(args.m, &xs, &orders, window, args.points, &tracker)?;
+    bar.finish_and_clear();
     if let (Some(path), Some(format)) = (&args.plot, format) {
         write_atomic(path, &models::models_plot(&study, format)?)?;
     }

@@ -2,7 +2,7 @@
 //! Lorenz–Mie amplitudes, monochromatic or summed over an LED spectrum (computed in
 //! `glare::study::image`).
 
-use super::common::{print_json, LightArgs, SphereArgs, Timer};
+use super::common::{print_json, CostArgs, LightArgs, SphereArgs, Timer};
 use super::image_args::{LensArgs, SpectrumArgs};
 use anyhow::{bail, Result};
 use clap::Args;
@@ -53,12 +53,8 @@ pub struct ImageArgs {
     /// Plot log intensity against w (paper Fig. 10 style), .png or .svg.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Refuse (exit 2) when the estimate exceeds this many seconds, naming cheaper choices.
-    #[arg(long)]
-    pub max_seconds: Option<f64>,
-    /// No estimate and no progress bar on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 fn sphere(args: &ImageArgs) -> Result<ImageSphere> {
@@ -112,10 +108,10 @@ pub fn run(args: ImageArgs) -> Result<()> {
         theta_deg: light.scattering_angle_deg(),
         ..request.clone()
     })?;
-    if let Some(budget) = args.max_seconds {
+    if let Some(budget) = args.cost.max_seconds {
         estimate.check_budget(budget)?;
     }
-    let (bar, tracker) = super::progress::start(args.quiet, estimate.estimated_s, "angles");
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimate.estimated_s, "angles");
     let (result, placement) = lib::compute_light_image_tracked(&light, &request, &tracker)?;
     bar.finish_and_clear();
     let elapsed = timer.elapsed_s();

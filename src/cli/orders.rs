@@ -70,6 +70,9 @@ pub struct OrdersArgs {
     /// Relative error tolerance for --model auto.
     #[arg(long, default_value_t = 1e-2)]
     pub tolerance: f64,
+    /// --max-seconds and --quiet for the wave answer (--wave).
+    #[command(flatten)]
+    pub cost: common::CostArgs,
 }
 
 pub fn run(args: OrdersArgs) -> Result<()> {

@@ -48,9 +48,14 @@ pub fn run(
             threshold: args.threshold,
         }),
     };
-    // the wave answer at large x takes minutes: a bar on a terminal (hidden otherwise)
-    let bar = super::progress::bar(false, "angles");
-    let tracker = super::progress::tracker(&bar);
+    // the wave answer at large x takes minutes: its estimate first, then a bar on a terminal
+    let estimated_s = match &query {
+        Some(q) => {
+            lib::wave_estimate(q, light.scattering_angle_deg())?.checked(args.cost.max_seconds)?
+        }
+        None => 0.0,
+    };
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "angles");
     let result = lib::orders_at_light_tracked(
         m,
         &light,
@@ -63,12 +68,7 @@ pub fn run(
     bar.finish_and_clear();
     let plot_uv = args.plot_uv.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot_uv {
-        // --index gives no wavelength: the glare points are drawn in the colour of 550 nm
-        let fig = light_camera_view(
-            &result.placed,
-            args.wavelength.unwrap_or(550.0),
-            cap.as_ref(),
-        );
+        let fig = light_camera_view(&result.placed, args.wavelength, cap.as_ref());
         common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
     }
     if args.json {

@@ -1,6 +1,6 @@
-//! Progress on a terminal for one long library computation: the plan's estimate first (above
-//! [`super::common::ANNOUNCE_ABOVE_S`]), then an indicatif bar fed by a [`Tracker`]. Silent when
-//! stderr is not a terminal or with `--quiet`.
+//! Progress on a terminal for one long library computation: the estimate first (when the
+//! library's [`glare::progress::announcement`] says it is long), then an indicatif bar fed by a
+//! [`Tracker`]. Silent when stderr is not a terminal or with `--quiet`.
 
 use glare::progress::Tracker;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -19,17 +19,20 @@ pub fn bar(quiet: bool, unit: &str) -> ProgressBar {
     bar
 }
 
+/// Prints the library's announcement of a long estimate on stderr, unless `quiet`.
+pub fn announce(quiet: bool, estimated_s: f64) {
+    if let (false, Some(line)) = (quiet, glare::progress::announcement(estimated_s)) {
+        eprintln!("{line}");
+    }
+}
+
 /// Prints the estimate (when long, unless `quiet`) and returns a tracker driving a bar.
 pub fn start(
     quiet: bool,
     estimated_s: f64,
     unit: &str,
 ) -> (ProgressBar, Tracker<impl Fn(u64, u64) + Sync>) {
-    if !quiet && estimated_s > super::common::ANNOUNCE_ABOVE_S {
-        eprintln!(
-            "estimated {estimated_s:.0} s ({unit} below; --max-seconds refuses, --quiet hides)"
-        );
-    }
+    announce(quiet, estimated_s);
     let bar = bar(quiet, unit);
     let tracker = tracker(&bar);
     (bar, tracker)

@@ -21,12 +21,8 @@ pub struct RunArgs {
     /// Print report.json on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Refuse (exit 2) a plan estimated above this many seconds, naming cheaper choices.
-    #[arg(long)]
-    pub max_seconds: Option<f64>,
-    /// No estimate and no progress bar on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: common::CostArgs,
 }
 
 /// The scene of a file, or the paper rig.
@@ -49,14 +45,12 @@ pub fn run(args: RunArgs) -> Result<()> {
         return Ok(());
     }
     let plan = glare::study::plan::plan_scene(&scene)?;
-    if let Some(budget) = args.max_seconds {
+    if let Some(budget) = args.cost.max_seconds {
         plan.check_budget(budget)?;
     }
-    if !args.quiet {
-        common::announce_estimate(plan.estimated_total_s);
-    }
+    super::progress::announce(args.cost.quiet, plan.estimated_total_s);
     // the bar counts the wave images' amplitude evaluations (GO and placement are not counted)
-    let bar = super::progress::bar(args.quiet, "image angles");
+    let bar = super::progress::bar(args.cost.quiet, "image angles");
     let tracker = super::progress::tracker(&bar);
     let mut result = plan.compute_tracked(&tracker)?;
     bar.finish_and_clear();

@@ -1,7 +1,7 @@
 //! `glare study FILE.toml`: compute a figure described as data (glare-point images per panel)
 //! and write its multi-panel plot and JSON summary.
 
-use super::common::{print_json, write_atomic, Timer};
+use super::common::{print_json, write_atomic, CostArgs, Timer};
 use anyhow::{Context, Result};
 use clap::Args;
 use glare::plot::{self, ImageFormat};
@@ -19,9 +19,8 @@ pub struct StudyArgs {
     /// Print the JSON summary on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
-    /// No progress bar on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: StudyArgs) -> Result<()> {
@@ -29,8 +28,13 @@ pub fn run(args: StudyArgs) -> Result<()> {
     let text = std::fs::read_to_string(&args.file)
         .with_context(|| format!("reading study file {}", args.file.display()))?;
     let spec = StudyFile::from_toml_str(&text, &args.file.display().to_string())?;
-    let bar = super::progress::bar(args.quiet, "image angles");
-    let result = study::run_study_reporting(&spec, &super::progress::tracker(&bar))?;
+    let estimate = study::cost::estimate_study(&spec)?;
+    if let Some(budget) = args.cost.max_seconds {
+        estimate.check_budget(budget)?;
+    }
+    let (bar, tracker) =
+        super::progress::start(args.cost.quiet, estimate.estimated_s, "image angles");
+    let result = study::run_study_reporting(&spec, &tracker)?;
     bar.finish_and_clear();
     let figures = study::figures(&result, &spec);
     let png = plot::render_grid(&figures, spec.columns, spec.plot_size, ImageFormat::Png)?;

@@ -2,14 +2,12 @@
 //! angle, streamed point by point to DIR/points.jsonl (resumable, shardable; run and written by
 //! `glare::report::sweep`), with a progress bar on a terminal. `glare merge` joins shards.
 
-use crate::cli::common::{announce_estimate, print_json};
+use crate::cli::common::{print_json, CostArgs};
 use anyhow::{Context, Result};
 use clap::Args;
 use glare::report::sweep::{merge, run_sweep, RunOptions, Shard};
 use glare::scene::Scene;
 use glare::study::sweep::{Sweep, SweepFile};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -26,12 +24,8 @@ pub struct SweepArgs {
     /// Continue an interrupted run in --out: finished points are skipped.
     #[arg(long)]
     pub resume: bool,
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
-    /// Refuse (exit 2) a sweep estimated above this many seconds.
-    #[arg(long)]
-    pub max_seconds: Option<f64>,
+    #[command(flatten)]
+    pub cost: CostArgs,
     /// Print the run summary as JSON.
     #[arg(long)]
     pub json: bool,
@@ -67,27 +61,15 @@ pub fn run(args: SweepArgs) -> Result<()> {
     let sweep = load_sweep(&args.file)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let plan = glare::study::plan::plan_sweep(&sweep, shard.map(|s| s.count))?;
-    if let Some(budget) = args.max_seconds {
+    if let Some(budget) = args.cost.max_seconds {
         plan.check_budget(budget)?;
     }
-    if !args.quiet {
-        announce_estimate(plan.estimated_total_s);
-    }
-    let n = sweep.points.len().div_ceil(shard.map_or(1, |s| s.count));
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(Some(n as u64), ProgressDrawTarget::stderr())
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {elapsed} (eta {eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let (bar, tracker) = super::progress::start(args.cost.quiet, plan.estimated_total_s, "points");
     let options = RunOptions {
         shard,
         resume: args.resume,
     };
-    let summary = run_sweep(&sweep, &args.out, options, &|_| bar.inc(1))?;
+    let summary = run_sweep(&sweep, &args.out, options, &tracker)?;
     bar.finish_and_clear();
     if args.json {
         return print_json(&summary);

@@ -10,7 +10,7 @@
 //! orders: its "error" is what the other orders add near this bow, i.e. why Mie does not
 //! answer the per-order question.
 
-use super::{estimates, Model, Sphere};
+use super::{estimates, Model, Sphere, COSTS};
 use crate::airy::{ray_sum, AiryRainbow};
 use crate::debye::{amplitudes, Component, DebyeCoefficients};
 use crate::error::{GlareError, Result};
@@ -119,17 +119,51 @@ pub fn model_convergence(
     z_window: (f64, f64),
     points: usize,
 ) -> Result<ModelConvergence> {
-    model_convergence_with(m, xs, orders, z_window, points, &mut |_, _| {})
+    model_convergence_with(m, xs, orders, z_window, points, &crate::progress::Silent)
 }
 
-/// [`model_convergence`], calling `progress(done, total)` after each (p, x) case.
+/// What [`model_convergence`] will cost: per x the Mie coefficients and two Debye splits, per
+/// (p, x) case two Debye-order and one Mie evaluation at `points` angles (GO and Airy take
+/// microseconds).
+pub fn model_convergence_estimate(
+    xs: &[f64],
+    orders: &[u32],
+    points: usize,
+) -> Result<crate::study::cost::CostEstimate> {
+    let mut seconds = 0.0;
+    for &x in xs {
+        crate::error::require_positive("x", x)?;
+        seconds += COSTS.seconds(Model::Mie, x, 0) + 2.0 * COSTS.seconds(Model::DebyeOrder, x, 0);
+        seconds += orders.len() as f64
+            * (2.0 * COSTS.seconds(Model::DebyeOrder, x, points)
+                + COSTS.seconds(Model::Mie, x, points)
+                + 3.0
+                    * (COSTS.seconds(Model::Go, x, points)
+                        + COSTS.seconds(Model::Airy, x, points)));
+    }
+    let largest = xs.iter().cloned().fold(0.0, f64::max);
+    Ok(crate::study::cost::CostEstimate {
+        estimated_s: seconds,
+        basis: format!(
+            "{} cases of {points} angles, x ≤ {largest:.0}; hierarchy::COSTS on one thread",
+            xs.len() * orders.len()
+        ),
+        cheaper: vec![
+            "smaller --x values (the cost grows as x)".into(),
+            "fewer --orders".into(),
+            "fewer --points".into(),
+        ],
+    })
+}
+
+/// [`model_convergence`], reporting each finished (p, x) case (one unit) to `progress`.
 pub fn model_convergence_with(
     m: f64,
     xs: &[f64],
     orders: &[u32],
     z_window: (f64, f64),
     points: usize,
-    progress: &mut dyn FnMut(usize, usize),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<ModelConvergence> {
     if !(z_window.0.is_finite() && z_window.1.is_finite() && z_window.0 < z_window.1) {
         return Err(GlareError::invalid(
@@ -149,6 +183,7 @@ pub fn model_convergence_with(
         return Err(GlareError::invalid("points", points, "20 ≤ points ≤ 20000"));
     }
     let mut cases = Vec::new();
+    progress.add_work((xs.len() * orders.len()) as u64);
     for &x in xs {
         let sphere = Sphere::new(x, m)?;
         let mc = Complex64::new(m, 0.0);
@@ -291,7 +326,7 @@ pub fn model_convergence_with(
                 debye_terms: debye.terms(),
                 models,
             });
-            progress(cases.len(), xs.len() * orders.len());
+            progress.work_done(1);
         }
     }
     Ok(ModelConvergence {

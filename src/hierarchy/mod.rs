@@ -22,8 +22,8 @@ mod convergence;
 mod orders;
 
 pub use convergence::{
-    convergence_figures, model_convergence, model_convergence_with, ConvergenceCase,
-    ModelConvergence, ModelPoint,
+    convergence_figures, model_convergence, model_convergence_estimate, model_convergence_with,
+    ConvergenceCase, ModelConvergence, ModelPoint,
 };
 pub use orders::{answer, orders_at, OrderIntensity, OrdersAnswer, Selection};
 
@@ -80,22 +80,30 @@ pub struct CostModel {
     pub mie_per_term_angle: f64,
 }
 
-/// Measured by `glare convergence models` (x = 1e3…1e5, 561 angles; Intel Xeon @ 2.00 GHz, AVX-512,
-/// load ≈ 10 on 2 cores, so single-run times are noisy by ~2×).
+/// Single-thread costs, fitted to `glare image --theta 95 --m 1.3317 --x X [--orders all]`,
+/// `glare mie` and `glare debye --orders 0` / `0,1,…,7` at x = 1e4 … 3e5 and 1 … 29 248 angles
+/// (the angle terms divided by the 2 threads the runs used), on an Intel Xeon @ 2.00 GHz with
+/// AVX-512, 2 cores, quiet. Re-fit them with `references/fit_costs.sh` after a kernel change.
 pub const COSTS: CostModel = CostModel {
-    go_per_angle: 2.0e-6,
-    airy_per_angle: 4.0e-6,
-    debye_per_term: 6.0e-7,
-    debye_per_term_angle: 1.0e-8,
-    mie_per_term: 3.0e-7,
-    mie_per_term_angle: 4.0e-9,
+    go_per_angle: 2.7e-6,
+    airy_per_angle: 3.6e-6,
+    debye_per_term: 5.0e-7,
+    debye_per_term_angle: 2.6e-10,
+    mie_per_term: 1.7e-7,
+    mie_per_term_angle: 5.0e-10,
 };
 
 impl CostModel {
     /// Estimated seconds for `angles` angles of one order with `model` at size parameter x.
     pub fn seconds(&self, model: Model, x: f64, angles: usize) -> f64 {
-        let n = mie::wiscombe_terms(x) as f64;
-        let a = angles as f64;
+        self.series_seconds(model, mie::wiscombe_terms(x), angles, 1.0)
+    }
+
+    /// Seconds for `terms` terms at `angles` angles of one order with `model`, the angle part
+    /// spread over `threads` threads (the amplitude kernels split the angles).
+    pub fn series_seconds(&self, model: Model, terms: usize, angles: usize, threads: f64) -> f64 {
+        let n = terms as f64;
+        let a = angles as f64 / threads.max(1.0);
         match model {
             Model::Go => self.go_per_angle * a,
             Model::Airy => self.airy_per_angle * a,

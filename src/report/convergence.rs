@@ -7,18 +7,17 @@ use crate::study::convergence::{ConvergencePoint, ImageConvergence, MieConvergen
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
-/// The JSON of `glare convergence mie --json` (without `elapsed_s`).
-pub fn mie_json(c: &MieConvergence, sphere_model: &str) -> Result<Value> {
+/// The JSON of `glare convergence mie --json`.
+pub fn mie_json(c: &MieConvergence, sphere_model: &str, elapsed_s: f64) -> Result<Value> {
     require_finite(c, "convergence")?;
-    let mut v = serde_json::to_value(c).map_err(|e| crate::GlareError::Io {
-        path: "convergence".into(),
-        message: e.to_string(),
-    })?;
+    let mut v =
+        serde_json::to_value(c).map_err(|e| crate::GlareError::serialize("convergence", e))?;
     v["model"] = json!({
         "sphere": sphere_model,
         "error": "error_s1/s2: max over angles |S - S_ref| / max over angles |S_ref|; error_pointwise: max over angles of |S - S_ref| / |S_ref|; S_ref with reference_terms terms",
         "time": "coefficients + amplitudes at the given angles, best of 3 runs",
     });
+    v["elapsed_s"] = json!(elapsed_s);
     Ok(v)
 }
 
@@ -153,8 +152,14 @@ pub fn image_model(
     )
 }
 
-/// The JSON of `glare convergence image --json` (without `model`, `plot`, `elapsed_s`).
-pub fn image_json(c: &ImageConvergence) -> Result<Value> {
+/// The JSON of `glare convergence image --json`: the study with its `model` line
+/// ([`image_model`]), the `plot` written (or null) and `elapsed_s`.
+pub fn image_json(
+    c: &ImageConvergence,
+    model: &str,
+    plot: Option<&str>,
+    elapsed_s: f64,
+) -> Result<Value> {
     require_finite(c, "convergence")?;
     let sweep = |name: &str, points: &[ConvergencePoint]| -> Value {
         Value::Array(
@@ -174,6 +179,9 @@ pub fn image_json(c: &ImageConvergence) -> Result<Value> {
         "default_run": c.default_run,
         "reference_quadrature_points": c.reference_quadrature_points,
         "spectral_trimmed_fraction": c.spectral_trimmed_fraction,
+        "plot": plot,
+        "model": model,
+        "elapsed_s": elapsed_s,
     }))
 }
 

@@ -71,10 +71,7 @@ pub fn json_value<T: serde::Serialize + ?Sized>(
     what: &str,
 ) -> Result<serde_json::Value> {
     require_finite(value, what)?;
-    serde_json::to_value(value).map_err(|e| GlareError::Io {
-        path: what.into(),
-        message: e.to_string(),
-    })
+    serde_json::to_value(value).map_err(|e| crate::GlareError::serialize(what, e))
 }
 
 /// Writes a file through a temporary sibling and a rename, so no half-written file is left.

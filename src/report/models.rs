@@ -71,8 +71,15 @@ mod tests {
 
     #[test]
     fn json_table_and_plot_of_a_small_study() {
-        let study =
-            model_convergence_with(1.3317, &[1e3], &[2], (-4.0, 3.0), 41, &mut |_, _| {}).unwrap();
+        let study = model_convergence_with(
+            1.3317,
+            &[1e3],
+            &[2],
+            (-4.0, 3.0),
+            41,
+            &crate::progress::Silent,
+        )
+        .unwrap();
         let v = models_json(&study, Some("cm.svg"), 0.5).unwrap();
         assert_eq!(
             (v["plot"].as_str(), v["elapsed_s"].as_f64()),

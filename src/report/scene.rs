@@ -128,10 +128,8 @@ fn model_string(result: &SceneResult) -> String {
 /// report.json: the typed result with the plots' names and the model string. Refuses a NaN.
 pub fn scene_json(result: &SceneResult, plots: &[String]) -> Result<Value> {
     require_finite(result, "scene result")?;
-    let mut v = serde_json::to_value(result).map_err(|e| crate::GlareError::Io {
-        path: "report.json".into(),
-        message: e.to_string(),
-    })?;
+    let mut v =
+        serde_json::to_value(result).map_err(|e| crate::GlareError::serialize("report.json", e))?;
     v["plots"] = json!(plots);
     v["model"] = json!(model_string(result));
     Ok(v)
@@ -558,10 +556,8 @@ pub fn write_scene_report(
     }
     result.elapsed_s = started.elapsed().as_secs_f64();
     let json = scene_json(result, &plots)?;
-    let text = serde_json::to_string_pretty(&json).map_err(|e| crate::GlareError::Io {
-        path: "report.json".into(),
-        message: e.to_string(),
-    })?;
+    let text = serde_json::to_string_pretty(&json)
+        .map_err(|e| crate::GlareError::serialize("report.json", e))?;
     super::write_atomic(&dir.join("report.json"), text.as_bytes())?;
     let markdown_path = dir.join("report.md");
     super::write_atomic(&markdown_path, scene_markdown(result, &plots).as_bytes())?;

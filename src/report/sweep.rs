@@ -133,12 +133,12 @@ fn write_sorted(path: &Path, lines: &BTreeMap<usize, String>) -> Result<()> {
     write_atomic(path, text.as_bytes())
 }
 
-/// Runs `sweep` into `dir`; `on_point` is called after each finished point (progress).
+/// Runs `sweep` into `dir`, counting the points still to compute to `progress` (one unit per point).
 pub fn run_sweep(
     sweep: &Sweep,
     dir: &Path,
     options: RunOptions,
-    on_point: &(dyn Fn(&PointRecord) + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<RunSummary> {
     let start = std::time::Instant::now();
     std::fs::create_dir_all(dir).map_err(|e| io_err(dir, e))?;
@@ -186,6 +186,8 @@ pub fn run_sweep(
         .map_err(|e| io_err(&points_path, e))?;
     let file = Mutex::new(file);
     let cache = CoefficientCache::default();
+    // the points still to compute: a resumed or sharded run counts only its own
+    progress.add_work(todo.len() as u64);
     todo.par_iter().try_for_each(|&i| -> Result<()> {
         let record = sweep.compute_point(i, &cache)?;
         super::require_finite(&record, &format!("sweep point {i}"))?;
@@ -197,7 +199,7 @@ pub fn run_sweep(
                 .and_then(|_| f.flush())
                 .map_err(|e| io_err(&points_path, e))?;
         }
-        on_point(&record);
+        progress.work_done(1);
         Ok(())
     })?;
     drop(file);

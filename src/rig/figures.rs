@@ -341,13 +341,19 @@ pub fn render_elevation_figures(rec: &Recommendation, format: ImageFormat) -> Re
     render_grid(&elevation_figures(rec), 2, (1800, 700), format)
 }
 
+/// The colour (as a wavelength) of glare points whose light has no wavelength (m given directly):
+/// 550 nm, the middle of the visible band.
+pub const NEUTRAL_COLOUR_NM: f64 = 550.0;
+
 /// What the camera sees of one light (`glare orders --plot-uv`): [`camera_view`] titled with the
-/// light's θ, Φ, side and scattering angle, coloured by `peak_nm`.
+/// light's θ, Φ, side and scattering angle, coloured by `peak_nm` ([`NEUTRAL_COLOUR_NM`] when
+/// None).
 pub fn light_camera_view(
     points: &RigGlarePoints,
-    peak_nm: f64,
+    peak_nm: Option<f64>,
     cap: Option<&SphericalCap>,
 ) -> Figure {
+    let peak_nm = peak_nm.unwrap_or(NEUTRAL_COLOUR_NM);
     let light = &points.light;
     let title = format!(
         "camera view: θ = {}°, Φ = {}°, {} (Θ = {:.3}°)",

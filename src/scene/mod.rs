@@ -8,6 +8,7 @@
 pub mod input;
 pub mod limits;
 mod media;
+pub mod paper;
 pub mod text;
 
 pub use media::{check_model_name, Media};
@@ -254,9 +255,9 @@ impl Scene {
             name: "paper rig: 2 mm water drop on a SiOx substrate (γ = 80°, γ_r = 66°), red/green \
                    lateral LEDs at θ = 95°, Φ = 45°, blue backlight"
                 .into(),
-            temperature_c: 20.0,
+            temperature_c: paper::TEMPERATURE_C,
             droplet: Droplet {
-                diameter_mm: 2.0,
+                diameter_mm: paper::DIAMETER_MM,
                 medium: "water-iapws".into(),
                 // Paper section 4.1: equilibrium and minimum receding contact angle on SiOx.
                 contact_angle_deg: Some(80.0),
@@ -267,31 +268,31 @@ impl Scene {
             lights: vec![
                 Light {
                     name: "red".into(),
-                    peak_nm: 632.0,
-                    fwhm_nm: 17.0,
-                    azimuth_deg: 95.0,
-                    elevation_deg: 45.0,
+                    peak_nm: paper::RED_PEAK_NM,
+                    fwhm_nm: paper::RED_FWHM_NM,
+                    azimuth_deg: paper::AZIMUTH_DEG,
+                    elevation_deg: paper::ELEVATION_DEG,
                     side: Side::Right,
                 },
                 Light {
                     name: "green".into(),
-                    peak_nm: 521.0,
-                    fwhm_nm: 32.0,
-                    azimuth_deg: 95.0,
-                    elevation_deg: 45.0,
+                    peak_nm: paper::GREEN_PEAK_NM,
+                    fwhm_nm: paper::GREEN_FWHM_NM,
+                    azimuth_deg: paper::AZIMUTH_DEG,
+                    elevation_deg: paper::ELEVATION_DEG,
                     side: Side::Left,
                 },
             ],
             backlight: Light {
                 name: "blue".into(),
-                peak_nm: 455.0,
-                fwhm_nm: 20.0,
+                peak_nm: paper::BLUE_PEAK_NM,
+                fwhm_nm: paper::BLUE_FWHM_NM,
                 azimuth_deg: 0.0,
                 elevation_deg: 0.0,
                 side: Side::Right,
             },
             camera: Camera {
-                half_aperture_deg: 3.6,
+                half_aperture_deg: paper::HALF_APERTURE_DEG,
                 distance_mm: default_distance_mm(),
                 focal_length_mm: default_focal_length_mm(),
                 pixel_pitch_um: default_pixel_pitch_um(),

@@ -5,10 +5,13 @@
 //! Errors are taken against a converged reference computed here: more Mie terms; a quadrature
 //! refined to 1e-10 and then doubled; the Mie image for the orders; the finest spectral rule.
 
+use super::cost::CostEstimate;
 use crate::debye::Component;
 use crate::error::Result;
 use crate::glare::{glare_image, DebyeAmplitudes, GlareImage, ImageSetup, Lens, MieAmplitudes};
+use crate::hierarchy::{Model, COSTS};
 use crate::mie::{self, TermRule};
+use crate::progress::{Progress, Silent};
 use crate::scene::Media;
 use crate::spectrum::{SpectralCurve, SpectralWeight};
 use crate::GlareError;
@@ -63,24 +66,25 @@ fn relative_max_error(s: &[Complex64], s_ref: &[Complex64]) -> f64 {
     }
 }
 
-/// The Mie study at `angles_deg` with about `points` term counts (clamped to 3…400).
-pub fn mie_convergence(
+/// Extra terms of the reference beyond the default (full-precision) cut: 10 x^{1/3} + 30.
+fn reference_extra_terms(x: f64) -> usize {
+    (10.0 * x.cbrt()) as usize + 30
+}
+
+/// Runs of the timing (best of this many: the machine may be shared, single runs are noisy).
+const TIMING_RUNS: usize = 3;
+
+/// The term counts tried: a quarter of the `points` (3…400) where the series has not started to
+/// converge (0.8x … x), the rest from x to the reference `n_ref`, where the error falls by 20
+/// orders within ~10 x^{1/3} terms; plus Wiscombe's and the default count.
+fn term_counts(
     x: f64,
-    m: Complex64,
-    angles_deg: &[f64],
     points: usize,
-) -> Result<MieConvergence> {
+    n_wiscombe: usize,
+    n_default: usize,
+    n_ref: usize,
+) -> Vec<usize> {
     let points_wanted = points.clamp(3, 400);
-    // Reference: the default (full-precision) cut plus 10 x^{1/3} + 30 more terms.
-    let default_c = mie::coefficients(x, m, TermRule::default())?;
-    let n_default = default_c.terms();
-    let n_wiscombe = default_c.wiscombe_terms();
-    let n_ref = n_default + (10.0 * x.cbrt()) as usize + 30;
-    let reference = mie::coefficients(x, m, TermRule::Fixed(n_ref))?;
-    let n_ref = reference.terms();
-    let ref_amp = mie::amplitudes(&reference, angles_deg)?;
-    // A quarter of the points where the series has not started to converge (0.8x … x), the
-    // rest from x to the reference, where the error falls by 20 orders within ~10 x^{1/3} terms.
     let n_lo = ((0.8 * x) as usize).clamp(1, n_ref);
     let n_mid = (x as usize).clamp(n_lo, n_ref);
     let coarse = points_wanted / 4;
@@ -93,17 +97,75 @@ pub fn mie_convergence(
     counts.extend([n_wiscombe.min(n_ref), n_default.min(n_ref)]);
     counts.sort_unstable();
     counts.dedup();
+    counts
+}
+
+/// What [`mie_convergence`] will cost: the reference and [`TIMING_RUNS`] runs of every term
+/// count at `angles` angles (the default cut taken as Wiscombe's N + 10 x^{1/3}, not computed).
+pub fn mie_convergence_estimate(x: f64, angles: usize, points: usize) -> Result<CostEstimate> {
+    crate::error::require_positive("x", x)?;
+    let n_wiscombe = mie::wiscombe_terms(x);
+    let n_default = n_wiscombe + (10.0 * x.cbrt()) as usize;
+    let n_ref = n_default + reference_extra_terms(x);
+    let counts = term_counts(x, points, n_wiscombe, n_default, n_ref);
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let run = |n: usize| COSTS.series_seconds(Model::Mie, n, angles, threads);
+    let seconds =
+        2.0 * run(n_ref) + TIMING_RUNS as f64 * counts.iter().map(|&n| run(n)).sum::<f64>();
+    Ok(CostEstimate {
+        estimated_s: seconds,
+        basis: format!(
+            "{} term counts × {TIMING_RUNS} runs of ≤ {n_ref} terms at {angles} angles; \
+             hierarchy::COSTS on {threads} threads",
+            counts.len()
+        ),
+        cheaper: vec![
+            "fewer --points".into(),
+            "fewer --angles".into(),
+            "a smaller x".into(),
+        ],
+    })
+}
+
+/// The Mie study at `angles_deg` with about `points` term counts (clamped to 3…400).
+pub fn mie_convergence(
+    x: f64,
+    m: Complex64,
+    angles_deg: &[f64],
+    points: usize,
+) -> Result<MieConvergence> {
+    mie_convergence_tracked(x, m, angles_deg, points, &Silent)
+}
+
+/// [`mie_convergence`] reporting the terms it sums (every run of every count) to `progress`.
+pub fn mie_convergence_tracked(
+    x: f64,
+    m: Complex64,
+    angles_deg: &[f64],
+    points: usize,
+    progress: &dyn Progress,
+) -> Result<MieConvergence> {
+    // Reference: the default (full-precision) cut plus 10 x^{1/3} + 30 more terms.
+    let default_c = mie::coefficients(x, m, TermRule::default())?;
+    let n_default = default_c.terms();
+    let n_wiscombe = default_c.wiscombe_terms();
+    let n_ref = n_default + reference_extra_terms(x);
+    let reference = mie::coefficients(x, m, TermRule::Fixed(n_ref))?;
+    let n_ref = reference.terms();
+    let ref_amp = mie::amplitudes(&reference, angles_deg)?;
+    let counts = term_counts(x, points, n_wiscombe, n_default, n_ref);
+    progress.add_work((TIMING_RUNS * counts.iter().sum::<usize>()) as u64);
     let mut out = Vec::with_capacity(counts.len());
     for &n in &counts {
-        // Best of 3: the machine is shared, single runs are noisy.
         let mut time_s = f64::INFINITY;
         let mut run = None;
-        for _ in 0..3 {
+        for _ in 0..TIMING_RUNS {
             let t = Instant::now();
             let c = mie::coefficients(x, m, TermRule::Fixed(n))?;
             let amp = mie::amplitudes(&c, angles_deg)?;
             time_s = time_s.min(t.elapsed().as_secs_f64());
             run = Some((c, amp));
+            progress.work_done(n as u64);
         }
         let Some((c, amp)) = run else { continue };
         out.push(MiePoint {
@@ -123,6 +185,28 @@ pub fn mie_convergence(
         default_terms: n_default,
         reference_terms: n_ref,
         points: out,
+    })
+}
+
+/// FWHM of the default LED of the spectral sweep (Ohno 2005 model), nm.
+pub const DEFAULT_LED_FWHM_NM: f64 = 20.0;
+
+/// The LED of the spectral sweep and the line that describes it: a measured curve (CSV
+/// `wavelength_nm,value`) or the Ohno (2005) model centred on `peak_nm` with `fwhm_nm`.
+pub fn led_spectrum(
+    csv: Option<&std::path::Path>,
+    peak_nm: f64,
+    fwhm_nm: f64,
+) -> Result<(SpectralCurve, String)> {
+    Ok(match csv {
+        Some(path) => (
+            SpectralCurve::from_csv_file(path)?,
+            path.display().to_string(),
+        ),
+        None => (
+            SpectralCurve::led_ohno(peak_nm, fwhm_nm)?,
+            format!("LED (Ohno 2005) {peak_nm} nm, FWHM {fwhm_nm} nm"),
+        ),
     })
 }
 
@@ -208,6 +292,30 @@ fn timed<T>(f: impl FnOnce() -> Result<T>) -> Result<(T, f64)> {
 
 /// The image study of `request`.
 pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConvergence> {
+    image_convergence_tracked(request, &Silent)
+}
+
+/// Quadrature panels of the sweep, from `adaptive / 12` up to 1.5 × `adaptive` by steps of 4/3.
+fn panel_sweep(adaptive: usize) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut panels = (adaptive / 12).max(1);
+    while 2 * panels <= 3 * adaptive {
+        out.push(panels);
+        panels = (panels * 4).div_ceil(3).max(panels + 1);
+    }
+    out
+}
+
+/// Checks the request and returns (levels of the spectral rule, media, x, m, setup).
+fn image_study_setup(
+    request: &ImageConvergenceRequest,
+) -> Result<(
+    usize,
+    Media,
+    f64,
+    crate::medium::RelativeIndexValue,
+    ImageSetup,
+)> {
     let lens = Lens::HalfAngleDeg(request.half_aperture_deg);
     lens.half_angle_rad()?;
     if request.max_order > super::MAX_STUDY_ORDER {
@@ -235,31 +343,93 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
         request.wavelength_nm,
         rel.n_surrounding.re,
     )?;
-    let mie = MieAmplitudes::new(x, rel.m_relative, TermRule::default())?;
     let mut setup = ImageSetup::new(x, request.theta_deg, lens);
     setup.w = request.w.clone();
+    crate::glare::initial_quadrature(&setup)?;
+    Ok((levels, media, x, rel, setup))
+}
+
+/// What [`image_convergence`] will cost: the quadrature sweep (a run refined to 1e-10, its
+/// doubled reference, the fixed-panel runs and the default run), one Debye image per order and
+/// one Mie image per wavelength of the finest spectral rule (the adaptive runs taken at their
+/// first rule).
+pub fn image_convergence_estimate(request: &ImageConvergenceRequest) -> Result<CostEstimate> {
+    let (levels, _, x, _, setup) = image_study_setup(request)?;
+    let points_at = |tolerance: f64| -> Result<(usize, usize)> {
+        let mut s = setup.clone();
+        s.tolerance = tolerance;
+        let (panels, points, _) = crate::glare::initial_quadrature(&s)?;
+        Ok((panels, points))
+    };
+    let (adaptive, fine_points) = points_at(1e-10)?;
+    let (_, default_points) = points_at(setup.tolerance)?;
+    let (_, study_points) = points_at(1e-8)?;
+    let sweep_points: usize = panel_sweep(adaptive)
+        .iter()
+        .map(|p| p * setup.panel_order)
+        .sum();
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let terms = mie::wiscombe_terms(x);
+    let mie_images = |points: usize| COSTS.series_seconds(Model::Mie, terms, points, threads);
+    let wavelengths = (1usize << levels) + 1;
+    let orders = request.max_order + 1;
+    let seconds = mie_images(3 * fine_points + sweep_points + default_points)
+        + COSTS.seconds(Model::DebyeOrder, x, 0)
+        + orders as f64 * COSTS.series_seconds(Model::DebyeOrder, terms, study_points, threads)
+        + wavelengths as f64 * mie_images(study_points);
+    Ok(CostEstimate {
+        estimated_s: seconds,
+        basis: format!(
+            "{} quadrature runs, {orders} Debye orders and {wavelengths} wavelengths, images of \
+             {study_points}…{} angles × {terms} terms; hierarchy::COSTS on {threads} threads",
+            panel_sweep(adaptive).len() + 3,
+            2 * fine_points
+        ),
+        cheaper: vec![
+            "fewer --max-wavelengths (the finest spectral rule)".into(),
+            "a lower --max-order".into(),
+            "a narrower --w-range, a smaller lens or drop".into(),
+        ],
+    })
+}
+
+/// [`image_convergence`] reporting the images it computes (one unit per image) to `progress`.
+pub fn image_convergence_tracked(
+    request: &ImageConvergenceRequest,
+    progress: &dyn Progress,
+) -> Result<ImageConvergence> {
+    let (levels, media, x, rel, setup) = image_study_setup(request)?;
+    let t = request.temperature_c;
+    let mie = MieAmplitudes::new(x, rel.m_relative, TermRule::default())?;
     let w_len = setup.w.len();
+    // the adaptive run and its doubled reference; the rest is added once their size is known
+    progress.add_work(2);
 
     // 1. quadrature: fixed panel counts against a run refined to 1e-10 and then doubled
     let mut fine = setup.clone();
     fine.tolerance = 1e-10;
     let adaptive = glare_image(&fine, &mie)?;
+    progress.work_done(1);
     fine.fixed_panels = Some(2 * adaptive.panels());
     let reference = glare_image(&fine, &mie)?;
+    progress.work_done(1);
+    let sweep = panel_sweep(adaptive.panels());
+    let nodes_total = (1usize << levels) + 1;
+    progress.add_work((sweep.len() + 1 + request.max_order + 1 + nodes_total) as u64);
     let mut quadrature = Vec::new();
-    let mut panels = (adaptive.panels() / 12).max(1);
-    while 2 * panels <= 3 * adaptive.panels() {
+    for panels in sweep {
         let mut s = setup.clone();
         s.fixed_panels = Some(panels);
         let (img, time_s) = timed(|| glare_image(&s, &mie))?;
+        progress.work_done(1);
         quadrature.push(ConvergencePoint {
             n: img.quadrature_points(),
             error: relative_error(img.intensity(), reference.intensity()),
             time_s,
         });
-        panels = (panels * 4).div_ceil(3).max(panels + 1);
     }
     let (default_img, default_t) = timed(|| glare_image(&setup, &mie))?;
+    progress.work_done(1);
 
     // 2. Debye orders: images are linear in S, so the partial sum p ≤ P is Σ of per-order amplitudes
     let mut order_setup = setup.clone();
@@ -278,6 +448,7 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
     for p in 0..=request.max_order {
         let source = debye.with_component(Component::Order(p))?;
         let (img, t): (GlareImage, f64) = timed(|| glare_image(&order_setup, &source))?;
+        progress.work_done(1);
         elapsed += t;
         for k in 0..w_len {
             sum_par[k] += img.amplitude_par()[k];
@@ -312,6 +483,7 @@ pub fn image_convergence(request: &ImageConvergenceRequest) -> Result<ImageConve
             s.x = xl;
             Ok(glare_image(&s, &source)?.intensity().to_vec())
         })?);
+        progress.work_done(1);
     }
     let level_image = |intervals: usize| -> Result<(Vec<f64>, f64)> {
         let (_, weights) = weight.rule(intervals)?;

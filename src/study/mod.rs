@@ -13,6 +13,7 @@
 //! result out as plot panels. Nothing here reads or writes files.
 
 pub mod convergence;
+pub mod cost;
 mod figure;
 pub mod image;
 pub mod orders;

@@ -197,23 +197,8 @@ pub struct WaveComparison {
     pub elapsed_s: f64,
 }
 
-/// Per-order glare images at θ (the study machinery, one panel), ranked by their peak, and
-/// where they disagree with the GO points `go_points` at θ.
-pub fn wave_comparison(
-    query: &WaveQuery,
-    theta_deg: f64,
-    go_points: &[GlarePoint],
-) -> Result<WaveComparison> {
-    wave_comparison_tracked(query, theta_deg, go_points, &crate::progress::Silent)
-}
-
-/// [`wave_comparison`] reporting its images' amplitude evaluations to `progress`.
-pub fn wave_comparison_tracked(
-    query: &WaveQuery,
-    theta_deg: f64,
-    go_points: &[GlarePoint],
-    progress: &dyn crate::progress::Progress,
-) -> Result<WaveComparison> {
+/// The one-panel study the wave answer at `theta_deg` runs (orders 0..=pmax attributed).
+fn wave_spec(query: &WaveQuery, theta_deg: f64) -> Result<StudyFile> {
     if query.pmax > WAVE_PMAX {
         return Err(GlareError::invalid(
             "pmax",
@@ -232,6 +217,32 @@ pub fn wave_comparison_tracked(
     spec.attribution_orders = (0..=query.pmax as usize).collect();
     spec.visibility_threshold = query.threshold;
     spec.validate()?;
+    Ok(spec)
+}
+
+/// What [`wave_comparison`] at `theta_deg` will cost (the study's estimate).
+pub fn wave_estimate(query: &WaveQuery, theta_deg: f64) -> Result<super::cost::CostEstimate> {
+    super::cost::estimate_study(&wave_spec(query, theta_deg)?)
+}
+
+/// Per-order glare images at θ (the study machinery, one panel), ranked by their peak, and
+/// where they disagree with the GO points `go_points` at θ.
+pub fn wave_comparison(
+    query: &WaveQuery,
+    theta_deg: f64,
+    go_points: &[GlarePoint],
+) -> Result<WaveComparison> {
+    wave_comparison_tracked(query, theta_deg, go_points, &crate::progress::Silent)
+}
+
+/// [`wave_comparison`] reporting its images' amplitude evaluations to `progress`.
+pub fn wave_comparison_tracked(
+    query: &WaveQuery,
+    theta_deg: f64,
+    go_points: &[GlarePoint],
+    progress: &dyn crate::progress::Progress,
+) -> Result<WaveComparison> {
+    let spec = wave_spec(query, theta_deg)?;
     let media = Media::resolve(&spec.medium, &spec.surrounding, &[spec.temperature_c])?;
     let result =
         super::run_study_tracked(&spec, &media, &super::CoefficientCache::default(), progress)?;

@@ -1,0 +1,102 @@
+//! What a computation will cost before it runs: an estimate in seconds from the hierarchy's cost
+//! model ([`crate::hierarchy::COSTS`]), what it assumes, and the cheaper choices a refused
+//! budget names. Commands print the estimate first when it is above
+//! [`crate::progress::ANNOUNCE_ABOVE_S`], then show progress.
+
+use super::StudyFile;
+use crate::error::{GlareError, Result};
+use crate::glare::{initial_quadrature, ImageSetup, Lens};
+use crate::hierarchy::{Model, COSTS};
+use crate::scene::Media;
+use crate::units::size_parameter;
+use serde::Serialize;
+
+/// The expected cost of one computation.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CostEstimate {
+    pub estimated_s: f64,
+    /// What the number assumes (work counted, cost model, threads).
+    pub basis: String,
+    /// Cheaper choices that still answer the question, named when a budget refuses the run.
+    pub cheaper: Vec<String>,
+}
+
+impl CostEstimate {
+    /// Refuses an estimate above `max_seconds` (field `max-seconds`), naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
+        crate::error::require_positive("max-seconds", max_seconds)?;
+        if self.estimated_s <= max_seconds {
+            return Ok(());
+        }
+        Err(GlareError::invalid(
+            "max-seconds",
+            max_seconds,
+            format!(
+                "a budget ≥ the estimate {:.1} s ({}); cheaper: {}",
+                self.estimated_s,
+                self.basis,
+                self.cheaper.join("; ")
+            ),
+        ))
+    }
+
+    /// The estimate in seconds after [`CostEstimate::check_budget`] against `max_seconds` (when
+    /// given).
+    pub fn checked(&self, max_seconds: Option<f64>) -> Result<f64> {
+        if let Some(budget) = max_seconds {
+            self.check_budget(budget)?;
+        }
+        Ok(self.estimated_s)
+    }
+
+    /// The line to print before starting, when the run is long.
+    pub fn announcement(&self) -> Option<String> {
+        crate::progress::announcement(self.estimated_s)
+    }
+}
+
+/// The cost of [`super::run_study`]: the Mie and Debye coefficients once, then per panel the
+/// total image and one image per imaged order at the first quadrature rule (panels run in
+/// parallel).
+pub fn estimate_study(study: &StudyFile) -> Result<CostEstimate> {
+    study.validate()?;
+    let media = Media::resolve(&study.medium, &study.surrounding, &[study.temperature_c])?;
+    let rel = media.relative_index(study.temperature_c, study.wavelength_nm)?;
+    let x = size_parameter(study.diameter_mm, study.wavelength_nm, rel.n_surrounding.re)?;
+    let w = study.w.grid()?;
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let mut images = 0usize;
+    let mut work = 0.0;
+    let mut points_max = 0usize;
+    for panel in &study.panel {
+        let mut setup = ImageSetup::new(
+            x,
+            panel.theta0_deg,
+            Lens::HalfAngleDeg(study.half_aperture_deg),
+        );
+        setup.w = w.clone();
+        setup.tolerance = study.tolerance;
+        let (_, points, _) = initial_quadrature(&setup)?;
+        let shown = panel.orders.clone().unwrap_or_else(|| study.orders.clone());
+        let orders = study.imaged_orders(&shown).len();
+        let (mie_s, debye_s) = super::plan::image_seconds(x, points, orders);
+        work += mie_s + debye_s;
+        images += 1 + orders;
+        points_max = points_max.max(points);
+    }
+    let coefficients = COSTS.seconds(Model::Mie, x, 0) + COSTS.seconds(Model::DebyeOrder, x, 0);
+    Ok(CostEstimate {
+        estimated_s: coefficients + work / threads,
+        basis: format!(
+            "{images} images of ≤ {points_max} angles × {} terms at x = {x:.0}; hierarchy::COSTS \
+             on {threads} threads",
+            crate::mie::wiscombe_terms(x)
+        ),
+        cheaper: vec![
+            "fewer panels".into(),
+            "fewer Debye orders (orders, attribution_orders)".into(),
+            "a smaller lens (half_aperture_deg: cost ∝ aperture × x) or a looser tolerance".into(),
+            "GO only (glare orders --theta θ) for where the glare points are".into(),
+        ],
+    })
+}
