@@ -48,10 +48,10 @@ pub struct OrdersArgs {
     #[arg(long)]
     pub wave: bool,
     /// Droplet diameter in mm for --wave.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = glare::scene::paper::DIAMETER_MM)]
     pub diameter_mm: f64,
     /// Lens half-aperture angle b/l in degrees for --wave.
-    #[arg(long, default_value_t = 3.6)]
+    #[arg(long, default_value_t = glare::scene::paper::HALF_APERTURE_DEG)]
     pub half_aperture_deg: f64,
     /// Elevation and side of the light (with --theta, its azimuth).
     #[command(flatten)]
@@ -123,7 +123,7 @@ fn over_range(
              --contact-angle or --plot-uv (give one light with --theta)"
         ));
     }
-    let (start, stop, step, thetas) = limits::angle_range("theta-range", range, 0.25, 200_000)?;
+    let (start, stop, step, thetas) = limits::angle_range("theta-range", range, 0.25, limits::MAX_MAP_POINTS)?;
     let result = OrdersOverRange::compute(m, &thetas, options)?;
     let plot = args.plot.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot {

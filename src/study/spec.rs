@@ -135,7 +135,7 @@ fn rename(e: GlareError, prefix: &str) -> GlareError {
 }
 
 fn default_diameter() -> f64 {
-    2.0
+    crate::scene::paper::DIAMETER_MM
 }
 fn default_medium() -> String {
     "water-iapws".into()
@@ -144,10 +144,10 @@ fn default_surrounding() -> String {
     "air".into()
 }
 fn default_temperature() -> f64 {
-    20.0
+    crate::scene::paper::TEMPERATURE_C
 }
 fn default_half_aperture() -> f64 {
-    3.6
+    crate::scene::paper::HALF_APERTURE_DEG
 }
 fn default_orders() -> Vec<usize> {
     vec![0, 1, 2, 3]
