@@ -33,7 +33,10 @@ fn check_calls(calls: &[(u64, u64)]) -> u64 {
 fn refuses(estimate: &CostEstimate, cheaper: &str) {
     let budget = 0.5 * estimate.estimated_s;
     let msg = estimate.check_budget(budget).unwrap_err().to_string();
-    assert!(msg.contains("max-seconds") && msg.contains("cheaper"), "{msg}");
+    assert!(
+        msg.contains("max-seconds") && msg.contains("cheaper"),
+        "{msg}"
+    );
     assert!(msg.contains(cheaper), "{msg}");
     estimate.check_budget(2.0 * estimate.estimated_s).unwrap();
     assert_eq!(
@@ -47,7 +50,10 @@ fn refuses(estimate: &CostEstimate, cheaper: &str) {
 fn long_estimates_are_announced_and_short_ones_not() {
     assert!(announcement(0.9 * ANNOUNCE_ABOVE_S).is_none());
     let line = announcement(125.0).unwrap();
-    assert!(line.contains("125 s") && line.contains("--max-seconds"), "{line}");
+    assert!(
+        line.contains("125 s") && line.contains("--max-seconds"),
+        "{line}"
+    );
 }
 
 #[test]
@@ -137,7 +143,8 @@ fn model_convergence_reports_each_case() {
     let calls = Mutex::new(Vec::new());
     let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
     let window = (-4.0, 3.0);
-    let tracked = model_convergence_with(1.3317, &[1e3, 2e3], &[2, 3], window, 41, &tracker).unwrap();
+    let tracked =
+        model_convergence_with(1.3317, &[1e3, 2e3], &[2, 3], window, 41, &tracker).unwrap();
     assert_eq!(check_calls(&calls.into_inner().unwrap()), 4);
     let plain = model_convergence(1.3317, &[1e3, 2e3], &[2, 3], window, 41).unwrap();
     let errors = |c: &glare::hierarchy::ModelConvergence| -> Vec<f64> {
@@ -158,7 +165,10 @@ fn model_convergence_reports_each_case() {
 fn a_study_estimate_adds_its_panels_and_orders() {
     let one = StudyFile::with_defaults("one", 632.0, &[95.0]);
     let three = StudyFile::with_defaults("three", 632.0, &[95.0, 115.0, 135.0]);
-    let (e1, e3) = (estimate_study(&one).unwrap(), estimate_study(&three).unwrap());
+    let (e1, e3) = (
+        estimate_study(&one).unwrap(),
+        estimate_study(&three).unwrap(),
+    );
     // panels run in parallel: three cost more than one, at most three times as much
     assert!(e3.estimated_s > e1.estimated_s && e3.estimated_s <= 3.0 * e1.estimated_s + 1e-12);
     let mut one_order = one.clone();
@@ -185,7 +195,14 @@ fn the_wave_answer_is_estimated_before_it_runs() {
         threshold: 1e-3,
     };
     let est = wave_estimate(&query, 95.0).unwrap();
-    let fewer = wave_estimate(&WaveQuery { pmax: 2, ..query.clone() }, 95.0).unwrap();
+    let fewer = wave_estimate(
+        &WaveQuery {
+            pmax: 2,
+            ..query.clone()
+        },
+        95.0,
+    )
+    .unwrap();
     assert!(est.estimated_s > fewer.estimated_s && fewer.estimated_s > 0.0);
     refuses(&est, "fewer Debye orders");
     // the same checks as the wave answer itself
@@ -200,15 +217,49 @@ fn the_wave_answer_is_estimated_before_it_runs() {
 fn a_budget_below_the_estimate_refuses_before_any_work() {
     // each of these would run for minutes; the budget stops them at once with exit status 2
     for args in [
-        &["convergence", "mie", "--x", "1e6", "--m", "1.33", "--max-seconds", "0.5"][..],
-        &["convergence", "models", "--x", "1e6", "--max-seconds", "0.01"][..],
-        &["convergence", "image", "--diameter-mm", "8", "--max-seconds", "0.5"][..],
         &[
-            "orders", "--theta", "95", "--wavelength", "632", "--wave", "--diameter-mm", "10",
-            "--max-seconds", "0.01",
+            "convergence",
+            "mie",
+            "--x",
+            "1e6",
+            "--m",
+            "1.33",
+            "--max-seconds",
+            "0.5",
+        ][..],
+        &[
+            "convergence",
+            "models",
+            "--x",
+            "1e6",
+            "--max-seconds",
+            "0.01",
+        ][..],
+        &[
+            "convergence",
+            "image",
+            "--diameter-mm",
+            "8",
+            "--max-seconds",
+            "0.5",
+        ][..],
+        &[
+            "orders",
+            "--theta",
+            "95",
+            "--wavelength",
+            "632",
+            "--wave",
+            "--diameter-mm",
+            "10",
+            "--max-seconds",
+            "0.01",
         ][..],
     ] {
         let err = common::fails_with_2(args);
-        assert!(err.contains("max-seconds") && err.contains("cheaper"), "{args:?}: {err}");
+        assert!(
+            err.contains("max-seconds") && err.contains("cheaper"),
+            "{args:?}: {err}"
+        );
     }
 }

@@ -117,3 +117,38 @@ fn bad_scenes_are_refused_by_the_planner() {
     let msg = plan_scene(&scene).unwrap_err().to_string();
     assert!(msg.contains("droplet.diameter_mm"), "{msg}");
 }
+
+#[test]
+fn plan_file_reads_a_scene_or_a_sweep_once_and_names_a_missing_file() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let default = glare::study::plan::plan_file(None).unwrap();
+    assert_eq!(default.name, Scene::paper_rig().name);
+    let sweep =
+        glare::study::plan::plan_file(Some(&root.join("studies/elevation-sweep.toml"))).unwrap();
+    assert_eq!(sweep.name, "elevation-sweep");
+    assert!(sweep.steps.iter().any(|s| s.name == "go_points"));
+    let dir = tempfile::tempdir().unwrap();
+    let scene_path = dir.path().join("scene.toml");
+    std::fs::write(&scene_path, go_only().to_toml()).unwrap();
+    let scene = glare::study::plan::plan_file(Some(&scene_path)).unwrap();
+    assert!(scene.steps.iter().all(|s| s.model != "mie"));
+    let missing = dir.path().join("no-such.toml");
+    let msg = glare::study::plan::plan_file(Some(&missing))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("no-such.toml") && msg.contains("reading"),
+        "{msg}"
+    );
+    // a sweep naming a scene file that is not there names that file
+    let sweep_path = dir.path().join("sweep.toml");
+    std::fs::write(
+        &sweep_path,
+        "name = \"s\"\nscene = \"absent.toml\"\n[sweep]\nazimuth_deg = [95.0]\n[outputs]\nglare_points = true\n",
+    )
+    .unwrap();
+    let msg = glare::study::plan::plan_file(Some(&sweep_path))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("absent.toml"), "{msg}");
+}

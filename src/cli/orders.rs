@@ -123,7 +123,8 @@ fn over_range(
              --contact-angle or --plot-uv (give one light with --theta)"
         ));
     }
-    let (start, stop, step, thetas) = limits::angle_range("theta-range", range, 0.25, limits::MAX_MAP_POINTS)?;
+    let (start, stop, step, thetas) =
+        limits::angle_range("theta-range", range, 0.25, limits::MAX_MAP_POINTS)?;
     let result = OrdersOverRange::compute(m, &thetas, options)?;
     let plot = args.plot.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot {

@@ -2,8 +2,6 @@
 //! accuracy, and what it skips (planned in `glare::study::plan`).
 
 use crate::cli::common::print_json;
-use crate::cli::run::load_scene;
-use crate::cli::sweep::load_sweep;
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;
@@ -21,16 +19,7 @@ pub struct PlanArgs {
 }
 
 pub fn run(args: PlanArgs) -> Result<()> {
-    let is_sweep = match &args.file {
-        Some(path) => std::fs::read_to_string(path)
-            .map(|t| glare::study::sweep::SweepFile::looks_like_sweep(&t))
-            .unwrap_or(false),
-        None => false,
-    };
-    let plan = match &args.file {
-        Some(path) if is_sweep => glare::study::plan::plan_sweep(&load_sweep(path)?, None)?,
-        _ => glare::study::plan::plan_scene(&load_scene(args.file.as_ref())?)?,
-    };
+    let plan = glare::study::plan::plan_file(args.file.as_deref())?;
     if let Some(budget) = args.max_seconds {
         plan.check_budget(budget)?;
     }

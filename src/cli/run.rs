@@ -3,7 +3,7 @@
 //! table, the dispersion across each LED band, a placement recommendation, the images and plots.
 
 use crate::cli::common;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::scene::Scene;
 use std::path::PathBuf;
@@ -25,21 +25,15 @@ pub struct RunArgs {
     pub cost: common::CostArgs,
 }
 
-/// The scene of a file, or the paper rig.
+/// The scene of a file, or the paper rig ([`Scene::load`]; kept for the callers that take a
+/// `&PathBuf`).
 pub fn load_scene(path: Option<&PathBuf>) -> Result<Scene> {
-    Ok(match path {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading scene file {}", path.display()))?;
-            Scene::from_toml(&text, &path.display().to_string())?
-        }
-        None => Scene::paper_rig(),
-    })
+    Ok(Scene::load(path.map(|p| p.as_path()))?)
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
     let started = std::time::Instant::now();
-    let scene = load_scene(args.scene.as_ref())?;
+    let scene = Scene::load(args.scene.as_deref())?;
     if args.print_scene {
         print!("{}", scene.to_toml());
         return Ok(());

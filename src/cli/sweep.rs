@@ -3,12 +3,11 @@
 //! `glare::report::sweep`), with a progress bar on a terminal. `glare merge` joins shards.
 
 use crate::cli::common::{print_json, CostArgs};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::report::sweep::{merge, run_sweep, RunOptions, Shard};
-use glare::scene::Scene;
-use glare::study::sweep::{Sweep, SweepFile};
-use std::path::{Path, PathBuf};
+use glare::study::sweep::Sweep;
+use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
@@ -41,24 +40,8 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
-/// A sweep file with its scene (`default` or a path relative to the sweep file).
-pub fn load_sweep(path: &Path) -> Result<Sweep> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("reading sweep file {}", path.display()))?;
-    let file = SweepFile::from_toml_str(&text, &path.display().to_string())?;
-    let scene = if file.scene == "default" {
-        Scene::paper_rig()
-    } else {
-        let scene_path = path.parent().unwrap_or(Path::new(".")).join(&file.scene);
-        let text = std::fs::read_to_string(&scene_path)
-            .with_context(|| format!("reading scene file {}", scene_path.display()))?;
-        Scene::from_toml(&text, &scene_path.display().to_string())?
-    };
-    Ok(Sweep::new(file, scene)?)
-}
-
 pub fn run(args: SweepArgs) -> Result<()> {
-    let sweep = load_sweep(&args.file)?;
+    let sweep = Sweep::load(&args.file)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     let plan = glare::study::plan::plan_sweep(&sweep, shard.map(|s| s.count))?;
     if let Some(budget) = args.cost.max_seconds {

@@ -325,6 +325,16 @@ impl Scene {
         Ok(scene)
     }
 
+    /// The scene of a TOML file, or the paper's rig ([`Scene::paper_rig`]) without one.
+    pub fn load(path: Option<&std::path::Path>) -> Result<Scene> {
+        match path {
+            None => Ok(Scene::paper_rig()),
+            Some(path) => {
+                Scene::from_toml(&read_text(path, "scene file")?, &path.display().to_string())
+            }
+        }
+    }
+
     /// The scene as TOML (what `glare run --print-scene` shows).
     pub fn to_toml(&self) -> String {
         toml::to_string_pretty(self).unwrap_or_default()
@@ -375,6 +385,14 @@ impl Scene {
         )?;
         Ok(())
     }
+}
+
+/// The text of a file the user gave, or an error naming it and `what` it was for.
+pub fn read_text(path: &std::path::Path, what: &str) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|e| GlareError::Io {
+        path: path.display().to_string(),
+        message: format!("reading the {what}: {e}"),
+    })
 }
 
 #[cfg(test)]

@@ -369,6 +369,20 @@ pub fn plan_scene(scene: &Scene) -> Result<Plan> {
     })
 }
 
+/// The plan of a scene or sweep file (a sweep has a `[sweep]` table), or of the paper's rig
+/// without one; the file is read once.
+pub fn plan_file(path: Option<&std::path::Path>) -> Result<Plan> {
+    let Some(path) = path else {
+        return plan_scene(&Scene::paper_rig());
+    };
+    let text = crate::scene::read_text(path, "scene or sweep file")?;
+    if super::sweep::SweepFile::looks_like_sweep(&text) {
+        plan_sweep(&super::sweep::Sweep::load(path)?, None)
+    } else {
+        plan_scene(&Scene::from_toml(&text, &path.display().to_string())?)
+    }
+}
+
 /// The plan of a sweep (run as `shards` shards, each taking its share of the points).
 pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<Plan> {
     let threads = rayon::current_num_threads().max(1);

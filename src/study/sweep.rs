@@ -221,6 +221,20 @@ fn axis(v: &Option<Values>, field: &str, base: f64) -> Result<Vec<f64>> {
 }
 
 impl Sweep {
+    /// The sweep file at `path` with its scene: `default` (the paper rig) or a scene file named
+    /// relative to the sweep file.
+    pub fn load(path: &std::path::Path) -> Result<Sweep> {
+        let text = crate::scene::read_text(path, "sweep file")?;
+        let file = SweepFile::from_toml_str(&text, &path.display().to_string())?;
+        let scene = if file.scene == "default" {
+            Scene::paper_rig()
+        } else {
+            let dir = path.parent().unwrap_or(std::path::Path::new("."));
+            Scene::load(Some(&dir.join(&file.scene)))?
+        };
+        Sweep::new(file, scene)
+    }
+
     /// Validates `file` over `scene` (the scene its `scene` key names) and lists its points:
     /// wavelength, diameter, temperature, contact angle, side, elevation, azimuth (fastest).
     pub fn new(file: SweepFile, scene: Scene) -> Result<Sweep> {
