@@ -80,17 +80,19 @@ pub struct CostModel {
     pub mie_per_term_angle: f64,
 }
 
-/// Single-thread costs, fitted to `glare image --theta 95 --m 1.3317 --x X [--orders all]`,
-/// `glare mie` and `glare debye --orders 0` / `0,1,…,7` at x = 1e4 … 3e5 and 1 … 29 248 angles
-/// (the angle terms divided by the 2 threads the runs used), on an Intel Xeon @ 2.00 GHz with
-/// AVX-512, 2 cores, quiet. Re-fit them with `references/fit_costs.sh` after a kernel change.
+/// Single-thread costs, fitted by `references/fit_costs.py` (least squares on the relative error
+/// of `study::image::estimate`'s formula over `glare image --theta 95 --m 1.3317 --x X
+/// [--orders all]`, x = 1e4 … 3e5, and single-angle `glare mie` / `glare debye` runs) on an
+/// Intel Xeon @ 2.00 GHz with AVX-512, 2 cores: the quiet fit (load ≈ 1) gave
+/// b, d = 5.0e-10, 2.6e-10 and the fit at load ≈ 6 (references/bench/costs-2026-12-16-load6.json)
+/// 6.3e-10, 3.7e-10; these are between the two. Re-fit after a kernel change.
 pub const COSTS: CostModel = CostModel {
     go_per_angle: 2.7e-6,
-    airy_per_angle: 3.6e-6,
-    debye_per_term: 5.0e-7,
-    debye_per_term_angle: 2.6e-10,
-    mie_per_term: 1.7e-7,
-    mie_per_term_angle: 5.0e-10,
+    airy_per_angle: 3.5e-6,
+    debye_per_term: 4.5e-7,
+    debye_per_term_angle: 3.0e-10,
+    mie_per_term: 1.5e-7,
+    mie_per_term_angle: 5.5e-10,
 };
 
 impl CostModel {

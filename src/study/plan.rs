@@ -17,11 +17,13 @@ use crate::scene::{Media, Scene};
 use crate::units::size_parameter;
 use serde::Serialize;
 
-/// Seconds per GO glare-point search at one angle (all orders to pmax = 10), measured with
-/// `glare run` (GO only) on an Intel Xeon @ 2.00GHz, 2 cores, under load.
-pub const GO_CALL_S: f64 = 9e-4;
-/// Seconds of the placement search per light at the default 21 × 21 alignment box (same CPU).
-pub const PLACEMENT_S_PER_LIGHT: f64 = 0.3;
+/// Seconds per GO glare-point search at one angle (all orders to pmax = 10): a GO-only
+/// `glare run` of the paper rig timed by `references/fit_costs.py` (Intel Xeon @ 2.00 GHz,
+/// 2 cores, load ≈ 6: 8.6e-5 s).
+pub const GO_CALL_S: f64 = 9e-5;
+/// Seconds of the placement search per light at the default 21 × 21 alignment box (same run:
+/// 0.055 s).
+pub const PLACEMENT_S_PER_LIGHT: f64 = 0.06;
 /// Tolerance (relative intensity) at which the plan asks the model hierarchy for each glare
 /// point's model: 5 %, enough to say which glare points are visible and how bright.
 pub const HIERARCHY_TOLERANCE: f64 = 5e-2;
