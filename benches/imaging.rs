@@ -179,7 +179,8 @@ fn bench_sequence(c: &mut Criterion) {
             resume: false,
         };
         let start = Instant::now();
-        let report = correct_recording(&rec, &corr, &json, &opts, &|_| {}).unwrap();
+        let report =
+            correct_recording(&rec, &corr, &json, &opts, &glare::progress::Silent).unwrap();
         let el = start.elapsed();
         assert_eq!(report.failed, 0);
         (el, out)

@@ -172,7 +172,7 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
         &input,
         FrameFormat::Png,
         false,
-        &|| {},
+        &glare::progress::Silent,
     )
     .unwrap();
     assert_eq!(report.rendered, 2);
@@ -183,7 +183,15 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     assert_eq!(files.len(), 4);
     let before: Vec<_> = files.iter().map(|f| file_digest(f)).collect();
     let setup = setup_for(&renderer, &scene);
-    let first = measure_recording(&setup, &recording, &out, true, true, &|| {}).unwrap();
+    let first = measure_recording(
+        &setup,
+        &recording,
+        &out,
+        true,
+        true,
+        &glare::progress::Silent,
+    )
+    .unwrap();
     let flags: Vec<_> = first.frames.iter().map(|m| m.flags.clone()).collect();
     assert!(
         first.frames[0].shape.is_some() && first.frames[1].shape.is_some(),
@@ -201,7 +209,15 @@ fn a_recording_with_corrupt_and_empty_files_keeps_the_other_frames_and_is_not_mo
     assert_eq!(csv.lines().count(), 5, "{csv}");
     assert!(out.join("overlays/frame_00000.png").is_file() && out.join("aspect.png").is_file());
     // resume: every frame reused, same results
-    let again = measure_recording(&setup, &recording, &out, true, true, &|| {}).unwrap();
+    let again = measure_recording(
+        &setup,
+        &recording,
+        &out,
+        true,
+        true,
+        &glare::progress::Silent,
+    )
+    .unwrap();
     assert_eq!(again.reused, 4);
     for (a, b) in again.frames.iter().zip(&first.frames) {
         assert_eq!(
@@ -246,7 +262,7 @@ fn tiff_frames_8_and_16_bit_and_multi_page_are_measured() {
         &rendered,
         FrameFormat::Tiff,
         false,
-        &|| {},
+        &glare::progress::Silent,
     )
     .unwrap();
     let frames: Vec<Frame> = (0..2)
@@ -268,7 +284,7 @@ fn tiff_frames_8_and_16_bit_and_multi_page_are_measured() {
         &out.join("a"),
         false,
         false,
-        &|| {},
+        &glare::progress::Silent,
     )
     .unwrap();
     let paged = measure_recording(
@@ -277,7 +293,7 @@ fn tiff_frames_8_and_16_bit_and_multi_page_are_measured() {
         &out.join("b"),
         false,
         false,
-        &|| {},
+        &glare::progress::Silent,
     )
     .unwrap();
     let names: Vec<&str> = paged.frames.iter().map(|m| m.frame.as_str()).collect();

@@ -5,7 +5,7 @@
 use super::common::print_json;
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use glare::mie::bench::{self, BenchOptions, BenchReport, PeerTimes, Timing, Workloads};
+use glare::mie::bench::{self, BenchOptions, PeerTimes, Workloads};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -53,104 +53,21 @@ pub fn run(args: BenchArgs) -> Result<()> {
 }
 
 fn run_mie(args: BenchMieArgs) -> Result<()> {
-    if !(args.peak_seconds.is_finite() && args.peak_seconds >= 0.0) {
-        return Err(glare::GlareError::invalid(
-            "peak-seconds",
-            args.peak_seconds,
-            "seconds ≥ 0 (0 skips the FMA peak)",
-        )
-        .into());
-    }
-    let peers = match (&args.peers, args.miepython_angles_s, args.miepython_sizes_s) {
-        (Some(path), _, _) => Some(PeerTimes::read(path)?),
-        (None, None, None) => None,
-        (None, a, s) => Some(PeerTimes::given(a, s)?),
-    };
-    let workloads = match args.workload.as_str() {
-        "angles" => Workloads::Angles,
-        "sizes" => Workloads::Sizes,
-        _ => Workloads::All,
-    };
-    let report = bench::run(BenchOptions {
-        workloads,
+    let options = BenchOptions {
+        workloads: Workloads::parse("--workload", &args.workload)?,
         repeat: args.repeat,
         peak_seconds: args.peak_seconds,
-        peers,
-    })?;
+        peers: PeerTimes::choose(
+            args.peers.as_deref(),
+            args.miepython_angles_s,
+            args.miepython_sizes_s,
+        )?,
+    };
+    options.validate()?;
+    let report = bench::run(options)?;
     if args.json {
         return print_json(&report);
     }
-    print_table(&report);
+    print!("{}", report.table());
     Ok(())
-}
-
-fn timing(t: &Timing) -> String {
-    format!("{:.4} s (CPU {:.4} s/run)", t.best_wall_s, t.cpu_s_per_run)
-}
-
-fn print_table(r: &BenchReport) {
-    println!(
-        "Lorenz–Mie benchmark: {}, {} threads, kernel {}",
-        r.cpu.as_deref().unwrap_or("unknown CPU"),
-        r.model.threads,
-        r.model.kernel
-    );
-    let ratio = |workload: &str| {
-        r.ratios
-            .iter()
-            .find(|q| q.workload == workload)
-            .map_or(String::new(), |q| {
-                format!("  → {:.1}× {} ({:.3} s)", q.ratio, q.peer, q.peer_s)
-            })
-    };
-    if let Some(a) = &r.angles {
-        println!(
-            "  S1, S2 at {} angles, x = {} ({} terms)",
-            a.angles, a.x, a.terms
-        );
-        println!(
-            "    total        {}{}",
-            timing(&a.total),
-            ratio("angles20000")
-        );
-        println!("    coefficients {}", timing(&a.coefficients));
-        println!(
-            "    kernel       {}: {:.1} GFLOP/s, {:.1} GFLOP/s per busy core",
-            timing(&a.kernel),
-            a.kernel_gflops_wall,
-            a.kernel_gflops_per_core
-        );
-    }
-    if let Some(e) = &r.efficiency {
-        println!(
-            "    FMA peak ({}, 1 thread, measured now): {:.1} GFLOP/s at {:.2} GHz \
-             ({:.2} FMA/cycle × {} lanes × 2) → kernel at {:.0} % of peak",
-            e.isa,
-            e.peak.gflops,
-            e.peak.clock_ghz,
-            e.peak.fma_per_cycle,
-            e.peak.lanes,
-            100.0 * e.fraction_of_peak
-        );
-    }
-    if let Some(s) = &r.sizes {
-        println!(
-            "  Q's for {} sizes x ∈ [1, 1000]: {}{}",
-            s.sizes,
-            timing(&s.timing),
-            ratio("sizes1000")
-        );
-    }
-    match &r.peers {
-        Some(p) => println!(
-            "  peer times from {}{}",
-            p.source,
-            p.measured_utc
-                .as_deref()
-                .map_or(String::new(), |t| format!(", measured {t}"))
-        ),
-        None => println!(
-            "  (no peer ratios: give --peers FILE written by references/bench_peers.py beside this run)"
-        ),
-    }
 }

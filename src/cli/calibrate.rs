@@ -1,11 +1,14 @@
 //! `glare calibrate`: the transfer matrix from calibration recordings, one per light with only
 //! that light on (ISC, paper section 2.3).
 
+use super::correction_args::LevelArgs;
+use super::progress;
 use crate::cli::common::Timer;
-use crate::cli::crosstalk::{check_condition, named_path, report_matrix};
+use crate::cli::crosstalk::{check_condition, report_matrix};
 use anyhow::{bail, Result};
 use clap::Args;
-use glare::imaging::{self, CalibrationOptions, Recording, Statistic};
+use glare::imaging::{self, CalibrationOptions, FrameWork, Recording, Statistic};
+use glare::scene::text::named_path;
 use glare::GlareError;
 use std::path::PathBuf;
 
@@ -21,13 +24,8 @@ pub struct CalibrateArgs {
     /// Use the mean of each channel instead of its maximum (unbiased by noise).
     #[arg(long)]
     pub mean: bool,
-    /// Saturation level in counts: pixels with any channel at or above it are excluded
-    /// (default: 255 or 65535 by bit depth).
-    #[arg(long)]
-    pub saturation: Option<u16>,
-    /// Dark level in counts, subtracted from every statistic: one value or R,G,B.
-    #[arg(long, value_delimiter = ',')]
-    pub dark: Vec<f64>,
+    #[command(flatten)]
+    pub levels: LevelArgs,
     /// Channel names of the frames.
     #[arg(long, value_delimiter = ',', default_value = "R,G,B")]
     pub channels: Vec<String>,
@@ -37,6 +35,9 @@ pub struct CalibrateArgs {
     /// Make a condition number above this an error (default: a warning above 1e3).
     #[arg(long)]
     pub max_condition: Option<f64>,
+    /// No progress bar or estimate on stderr.
+    #[arg(long)]
+    pub quiet: bool,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -56,25 +57,20 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     };
     let options = CalibrationOptions {
         statistic,
-        saturation: args.saturation,
-        dark: args.dark.clone(),
+        saturation: args.levels.saturation,
+        dark: args.levels.dark.clone(),
         channels: args.channels.clone(),
     };
-    let bar = crate::cli::correct::frame_bar(sets.iter().map(|(_, r)| r.frame_count()).sum());
-    let cal = imaging::calibrate_with_progress(&sets, &options, &|| bar.inc(1))?;
+    let estimate = sets
+        .iter()
+        .map(|(_, r)| r.estimate_s(FrameWork::Statistics));
+    let (bar, tracker) = progress::start(args.quiet, estimate.sum(), "frames");
+    let cal = imaging::calibrate_with_progress(&sets, &options, &tracker)?;
     bar.finish_and_clear();
     check_condition(&cal.matrix, args.max_condition)?;
     let mut failures = Vec::new();
     for l in &cal.lights {
-        eprintln!(
-            "{}: {} frames used from {}, {} pixels excluded (saturated), {} fully saturated frames, {} unreadable",
-            l.light,
-            l.frames_used,
-            l.input.display(),
-            l.pixels_excluded,
-            l.frames_fully_saturated.len(),
-            l.frames_failed.len()
-        );
+        eprintln!("{}", l.summary());
         for (name, e) in &l.frames_failed {
             failures.push(format!("{} frame {name}: {e}", l.light));
         }

@@ -2,10 +2,10 @@
 //! the lens transmittance (ASC, paper Eqs. 11–13), its correction C and condition number.
 
 use crate::cli::common::{self, Timer};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
+use glare::scene::text::named_path;
 use glare::spectrum::{MatrixReport, TransferMatrix};
-use glare::GlareError;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -32,32 +32,13 @@ pub struct CrosstalkArgs {
     pub json: bool,
 }
 
-/// `name=path` or `path` (name = file stem).
-pub fn named_path(field: &str, text: &str) -> Result<(String, PathBuf)> {
-    let (name, path) = match text.split_once('=') {
-        Some((n, p)) => (n.trim().to_string(), PathBuf::from(p.trim())),
-        None => {
-            let p = PathBuf::from(text.trim());
-            let stem = p
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            (stem, p)
-        }
-    };
-    if name.is_empty() || path.as_os_str().is_empty() {
-        bail!(GlareError::invalid(field, text, "name=path or a file path"));
-    }
-    Ok((name, path))
-}
-
 pub fn run(args: CrosstalkArgs) -> Result<()> {
     let timer = Timer::start();
     let lights = args
         .lights
         .iter()
         .map(|t| named_path("--lights", t))
-        .collect::<Result<Vec<_>>>()?;
+        .collect::<glare::Result<Vec<_>>>()?;
     let matrix = TransferMatrix::from_spectrum_files(&lights, &args.camera, args.lens.as_deref())?;
     check_condition(&matrix, args.max_condition)?;
     let model = TransferMatrix::asc_model(args.lens.is_some());
@@ -73,7 +54,7 @@ pub fn check_condition(matrix: &TransferMatrix, max: Option<f64>) -> Result<()> 
     Ok(())
 }
 
-/// Writes the matrix file (if asked) and prints the matrix as JSON or tables.
+/// Writes the matrix file (if asked) and prints the report as JSON or tables.
 pub fn report_matrix<C: serde::Serialize>(
     matrix: &TransferMatrix,
     out: Option<&Path>,
@@ -82,55 +63,10 @@ pub fn report_matrix<C: serde::Serialize>(
     model: String,
     calibration: Option<C>,
 ) -> Result<()> {
-    let record = matrix.record();
-    if let Some(path) = out {
-        common::write_atomic(path, serde_json::to_string_pretty(&record)?.as_bytes())?;
-    }
+    let report = MatrixReport::write(matrix, out, calibration, model, timer.elapsed_s())?;
     if json {
-        return common::print_json(&MatrixReport {
-            matrix: record,
-            matrix_file: out.map(|p| p.display().to_string()),
-            calibration,
-            model,
-            elapsed_s: timer.elapsed_s(),
-        });
+        return common::print_json(&report);
     }
-    let lights = matrix.lights();
-    let table = |title: &str, cols: &[String], names: &[String], m: &[Vec<f64>]| {
-        print!("\n{title}\n{:>10}", "");
-        for c in cols {
-            print!(" {c:>12}");
-        }
-        println!();
-        for (n, row) in names.iter().zip(m) {
-            print!("{n:>10}");
-            for v in row {
-                print!(" {v:>12.5e}");
-            }
-            println!();
-        }
-    };
-    let channels = matrix.channels();
-    let t_title = "transfer T (rows: channels, columns: lights), raw:";
-    table(t_title, lights, channels, matrix.raw());
-    let n_title = "transfer_normalized (each column's largest entry = 1):";
-    table(n_title, lights, channels, matrix.normalized());
-    let c_title = format!(
-        "correction C ({:?}; rows: lights, columns: channels):",
-        matrix.method()
-    );
-    table(&c_title, channels, lights, matrix.correction());
-    let o = matrix.overlap();
-    println!(
-        "\ncondition number {:.4} (raw T: {:.4e}); worst-separated lights: {} and {}",
-        matrix.condition_number(),
-        matrix.condition_number_raw(),
-        o.lights[0],
-        o.lights[1]
-    );
-    if let Some(path) = out {
-        println!("matrix file: {}", path.display());
-    }
-    println!("model: {model}  ({:.3} s)", timer.elapsed_s());
+    print!("{}", report.table());
     Ok(())
 }

@@ -8,6 +8,7 @@ pub mod convergence;
 pub mod convergence_image;
 pub mod convergence_models;
 pub mod correct;
+pub mod correction_args;
 pub mod crosstalk;
 pub mod crosstalk_metric;
 pub mod debye;

@@ -1,15 +1,14 @@
 //! `glare render`: synthetic frames of a scene as its camera records them, with a truth file
 //! per frame. Parses, calls `glare::render`, presents.
 
-use crate::cli::common::{self, Timer};
+use super::progress;
+use crate::cli::common;
 use anyhow::{Context, Result};
 use clap::Args;
 use glare::render::{
-    noise::SensorModel, render_sequence, FrameFormat, RenderSettings, Renderer, Schedule,
-    ScheduleText,
+    noise::SensorModel, FrameFormat, RenderJob, RenderSettings, Schedule, ScheduleText,
 };
 use glare::scene::Scene;
-use serde_json::json;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -64,13 +63,15 @@ pub struct RenderArgs {
     /// Keep frames already in --out (both files present).
     #[arg(long)]
     pub resume: bool,
+    /// No progress bar or estimate on stderr.
+    #[arg(long)]
+    pub quiet: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {
-    let timer = Timer::start();
     let scene = load_scene(args.scene.as_deref())?;
     let format = FrameFormat::parse("--format", &args.format)?;
     let text = ScheduleText {
@@ -81,7 +82,6 @@ pub fn run(args: RenderArgs) -> Result<()> {
         elevation_deg: args.elevation_deg.as_deref(),
     };
     let schedule = Schedule::parse(args.frames, &text)?;
-    let frames = schedule.frames(&scene)?;
     let noise = !args.no_noise;
     let mut settings = RenderSettings {
         sensor: SensorModel {
@@ -96,29 +96,14 @@ pub fn run(args: RenderArgs) -> Result<()> {
         ..RenderSettings::default()
     };
     settings.set_irradiance(&args.irradiance)?;
-    let renderer = Renderer::new(&scene, &settings)?;
-    let bar = progress_bar(frames.len() as u64, "rendering");
-    let report = render_sequence(&renderer, &frames, &args.out, format, args.resume, &|| {
-        bar.inc(1)
-    })?;
+    let job = RenderJob::new(&scene, &settings, schedule)?;
+    let (bar, tracker) = progress::start(args.quiet, job.estimated_s(), "frames");
+    let summary = job.run(&args.out, format, args.resume, &tracker)?;
     bar.finish_and_clear();
     if args.json {
-        return common::print_json(&json!({
-            "out": args.out, "frames": report.frames, "rendered": report.rendered,
-            "skipped": report.skipped, "scene": scene.name, "settings": settings,
-            "schedule": schedule, "lights": renderer.light_names(),
-            "transfer_matrix": renderer.transfer_matrix().to_json(),
-            "elapsed_s": timer.elapsed_s(),
-        }));
+        return common::print_json(&summary);
     }
-    for f in &report.frames {
-        let how = if f.skipped { "kept" } else { "rendered" };
-        let (file, t, clip) = (f.file.display(), f.elapsed_s, &f.clipped_pixels);
-        println!("{how:>8} {file}  ({t:.3} s)  clipped px R/G/B {clip:?}");
-    }
-    let (n, r, k) = (report.frames.len(), report.rendered, report.skipped);
-    let (out, t) = (args.out.display(), timer.elapsed_s());
-    println!("{n} frames ({r} rendered, {k} kept) in {out} in {t:.2} s");
+    print!("{}", summary.text());
     Ok(())
 }
 
@@ -132,20 +117,4 @@ pub fn load_scene(path: Option<&Path>) -> Result<Scene> {
         }
         None => Scene::paper_rig(),
     })
-}
-
-/// A progress bar on stderr, hidden when stderr is not a terminal.
-pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    if !std::io::stderr().is_terminal() {
-        return indicatif::ProgressBar::hidden();
-    }
-    let bar = indicatif::ProgressBar::new(len);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames, eta {eta}")
-    {
-        bar.set_style(style.progress_chars("=> "));
-    }
-    bar.set_message(what.to_string());
-    bar
 }

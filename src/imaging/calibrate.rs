@@ -13,6 +13,7 @@
 use super::frame::Frame;
 use super::recording::{FrameInput, Recording};
 use crate::error::{GlareError, Result};
+use crate::progress::Progress;
 use crate::spectrum::TransferMatrix;
 use serde_json::json;
 use std::sync::Mutex;
@@ -178,6 +179,21 @@ pub struct LightCalibration {
     pub standard_error: Vec<f64>,
 }
 
+impl LightCalibration {
+    /// One line: frames used, pixels excluded, fully saturated and unreadable frames.
+    pub fn summary(&self) -> String {
+        format!(
+            "{}: {} frames used from {}, {} pixels excluded (saturated), {} fully saturated frames, {} unreadable",
+            self.light,
+            self.frames_used,
+            self.input.display(),
+            self.pixels_excluded,
+            self.frames_fully_saturated.len(),
+            self.frames_failed.len()
+        )
+    }
+}
+
 /// ISC: the transfer matrix and what each light's calibration used.
 #[derive(Debug, Clone)]
 pub struct Calibration {
@@ -192,14 +208,14 @@ pub fn calibrate(
     lights: &[(String, Recording)],
     options: &CalibrationOptions,
 ) -> Result<Calibration> {
-    calibrate_with_progress(lights, options, &|| {})
+    calibrate_with_progress(lights, options, &crate::progress::Silent)
 }
 
-/// [`calibrate`], calling `progress` once per frame visited (for a progress bar).
+/// [`calibrate`], counting the frames visited on `progress` (the total announced first).
 pub fn calibrate_with_progress(
     lights: &[(String, Recording)],
     options: &CalibrationOptions,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<Calibration> {
     let statistic = options.statistic.validate()?;
     let k = options.channels.len();
@@ -215,6 +231,7 @@ pub fn calibrate_with_progress(
             ))
         }
     };
+    progress.add_work(lights.iter().map(|(_, r)| r.frame_count() as u64).sum());
     let mut per_light = Vec::with_capacity(lights.len());
     for (name, recording) in lights {
         per_light.push(calibrate_light(
@@ -262,7 +279,7 @@ fn calibrate_light(
     saturation: Option<u16>,
     dark: &[f64],
     k: usize,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<LightCalibration> {
     type Row = (
         usize,
@@ -284,7 +301,7 @@ fn calibrate_light(
             FrameInput::Read(Err(e)) => Err(e.to_string()),
             FrameInput::Skipped => return,
         };
-        progress();
+        progress.work_done(1);
         rows.lock().unwrap_or_else(|p| p.into_inner()).push((
             frame.file_index,
             frame.page,

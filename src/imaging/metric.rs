@@ -7,6 +7,7 @@ use super::correct::Corrector;
 use super::recording::{FrameInput, Recording};
 use crate::error::{GlareError, Result};
 use crate::plot::{Figure, Rgb, Series, VLine};
+use crate::progress::Progress;
 use crate::spectrum::TransferMatrix;
 use std::sync::Mutex;
 
@@ -56,6 +57,25 @@ pub struct CrosstalkMetric {
 }
 
 impl CrosstalkMetric {
+    /// Writes the Fig. 6-style plot (.png or .svg: the mean intensities and the crosstalk
+    /// ratio) and the per-frame CSV table, each when asked (temporary file + rename).
+    pub fn write_files(
+        &self,
+        plot: Option<&std::path::Path>,
+        csv: Option<&std::path::Path>,
+    ) -> Result<()> {
+        if let Some(path) = plot {
+            let format = crate::plot::format_from_path(path)?;
+            let figures = [crosstalk_figure(self), crosstalk_ratio_figure(self)];
+            let bytes = crate::plot::render_grid(&figures, 2, (2000, 650), format)?;
+            crate::report::write_atomic(path, &bytes)?;
+        }
+        if let Some(path) = csv {
+            crate::report::write_atomic(path, self.to_csv().as_bytes())?;
+        }
+        Ok(())
+    }
+
     /// The per-frame table as CSV: frame, name, raw channel means, corrected light means,
     /// saturated pixels, raw and residual crosstalk.
     pub fn to_csv(&self) -> String {
@@ -123,6 +143,27 @@ impl MetricReport {
             elapsed_s,
         }
     }
+
+    /// The text of the report: the per-frame table (tab-separated), the medians before and
+    /// after correction, and the model.
+    pub fn text(&self) -> String {
+        let m = &self.metric;
+        let pct = |v: Option<f64>| v.map_or("—".into(), |v| format!("{:.3}%", 100.0 * v));
+        format!(
+            "{}\nlight {} (brightest channel {}): {} frames, {} clipped; median crosstalk before {} → after {} \
+             (max after {}; clipped frames: median after {})\nmodel: {}\n",
+            m.to_csv().replace(',', "\t"),
+            m.light,
+            m.brightest_channel,
+            m.frames.len(),
+            m.clipped_frames,
+            pct(m.median_raw_crosstalk),
+            pct(m.median_residual_crosstalk),
+            pct(m.max_residual_crosstalk),
+            pct(m.median_residual_crosstalk_clipped),
+            self.model
+        )
+    }
 }
 
 /// Computes the metric for a recording made with only `light` on.
@@ -132,16 +173,22 @@ pub fn crosstalk_metric(
     corrector: &Corrector,
     light: &str,
 ) -> Result<CrosstalkMetric> {
-    crosstalk_metric_with_progress(recording, matrix, corrector, light, &|| {})
+    crosstalk_metric_with_progress(
+        recording,
+        matrix,
+        corrector,
+        light,
+        &crate::progress::Silent,
+    )
 }
 
-/// [`crosstalk_metric`], calling `progress` once per frame visited (for a progress bar).
+/// [`crosstalk_metric`], counting the frames visited on `progress` (the total announced first).
 pub fn crosstalk_metric_with_progress(
     recording: &Recording,
     matrix: &TransferMatrix,
     corrector: &Corrector,
     light: &str,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<CrosstalkMetric> {
     let li = matrix.light_index(light)?;
     let kb = (0..matrix.channels().len())
@@ -154,6 +201,7 @@ pub fn crosstalk_metric_with_progress(
         std::result::Result<MetricFrame, String>,
     );
     let rows: Mutex<Vec<Row>> = Mutex::new(Vec::new());
+    progress.add_work(recording.frame_count() as u64);
     let reference = recording.reference_size();
     recording.for_each_frame(&|_| false, |frame, input| {
         let result = match input {
@@ -195,7 +243,7 @@ pub fn crosstalk_metric_with_progress(
             FrameInput::Read(Err(e)) => Err(e.to_string()),
             FrameInput::Skipped => return,
         };
-        progress();
+        progress.work_done(1);
         rows.lock().unwrap_or_else(|p| p.into_inner()).push((
             frame.file_index,
             frame.page,

@@ -8,6 +8,7 @@ use super::io::{
 };
 use super::recording::{FrameInput, FrameRef, Recording};
 use crate::error::{GlareError, Result};
+use crate::progress::Progress;
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -162,6 +163,28 @@ impl CorrectReport {
         write_atomic(&path, text.as_bytes())?;
         Ok(path)
     }
+
+    /// The text summary: frames corrected/skipped/failed with the speed, the frame size and
+    /// outputs, the clipped pixels, and per light the pixels clamped in 16-bit output.
+    pub fn summary(&self) -> String {
+        let r = &self.report;
+        let mut out = format!(
+            "{} frames corrected, {} skipped (already done), {} failed, in {:.2} s ({:.1} frames/s, {:.1} Mpixel/s)\n",
+            r.corrected, r.skipped, r.failed, self.elapsed_s, r.frames_per_s, r.megapixels_per_s
+        );
+        if let Some((w, h)) = r.frame_size {
+            let outputs = r.outputs.join(" ");
+            out += &format!("frame size {w}×{h}; outputs per frame: {outputs}\n");
+        }
+        out += &format!("clipped (masked) input pixels: {}\n", r.saturated_pixels);
+        for (i, l) in self.lights.iter().enumerate() {
+            out += &format!(
+                "  {l}: {} pixels below 0, {} above 65535 (clamped in 16-bit output)\n",
+                r.below_zero[i], r.above_max[i]
+            );
+        }
+        out
+    }
 }
 
 /// A light name as a file-name part: letters, digits, `-` and `_` kept, anything else `_`.
@@ -222,13 +245,13 @@ fn manifest(corrector: &Corrector, matrix_json: &Value, format: OutputFormat) ->
 /// only read. A frame that cannot be read, is not 8/16-bit RGB, or differs in size from the
 /// sequence is reported in the result and the others are still processed. `matrix_json` (the
 /// matrix file) is kept in the output's `glare-correct.json` so that `resume` can refuse to
-/// mix outputs of different corrections. `progress` is called once per frame.
+/// mix outputs of different corrections. `progress` counts frames (the total announced first).
 pub fn correct_recording(
     recording: &Recording,
     corrector: &Corrector,
     matrix_json: &Value,
     options: &SequenceOptions,
-    progress: &(dyn Fn(&FrameOutcome) + Sync),
+    progress: &dyn Progress,
 ) -> Result<SequenceReport> {
     let start = Instant::now();
     let out = &options.output;
@@ -282,6 +305,7 @@ pub fn correct_recording(
     })?;
     write_atomic(&manifest_path, text.as_bytes())?;
 
+    progress.add_work(recording.frame_count() as u64);
     let reference = recording.reference_size();
     let outputs_of = |name: &str| -> Vec<PathBuf> {
         suffixes
@@ -314,7 +338,7 @@ pub fn correct_recording(
             }
         };
         let outcome = FrameOutcome { frame, status };
-        progress(&outcome);
+        progress.work_done(1);
         results
             .lock()
             .unwrap_or_else(|p| p.into_inner())

@@ -32,6 +32,8 @@ pub struct MeasureSetup {
     pub m: Vec<f64>,
     /// The ellipsoid inverse of the scene's rig.
     pub shape: super::shape::ShapeInverse,
+    /// Where the matrix came from (a file's name, or the scene's ASC matrix), for the report.
+    pub matrix_origin: String,
 }
 
 impl MeasureSetup {
@@ -81,7 +83,28 @@ impl MeasureSetup {
             saturation,
             m,
             shape: super::shape::ShapeInverse::new(scene)?,
+            matrix_origin: "a matrix given by the caller".into(),
         })
+    }
+
+    /// The setup of `glare measure`: the matrix of `matrix_file` (a matrix file, or a truth
+    /// file's `transfer_matrix`), else the scene's ASC matrix of its LEDs and the shipped camera
+    /// and lens curves.
+    pub fn for_scene(
+        scene: &Scene,
+        matrix_file: Option<&std::path::Path>,
+        saturation: Option<u16>,
+    ) -> Result<Self> {
+        let (matrix, origin) = match matrix_file {
+            Some(path) => TransferMatrix::from_matrix_or_truth_file(path)?,
+            None => (
+                crate::render::scene_transfer_matrix(scene)?,
+                "the scene's ASC matrix".to_string(),
+            ),
+        };
+        let mut setup = Self::new(scene, matrix, saturation)?;
+        setup.matrix_origin = origin;
+        Ok(setup)
     }
 }
 

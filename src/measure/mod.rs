@@ -36,6 +36,7 @@
 pub mod contour;
 mod frame;
 pub mod overlay;
+mod report;
 mod sequence;
 pub mod shape;
 pub mod spots;
@@ -43,4 +44,5 @@ pub mod spots;
 pub use frame::{
     corrected_planes, measure_frame, FrameMeasurement, MeasureSetup, MeasuredPoint, ShapeEstimate,
 };
-pub use sequence::{frames_json, measure_recording, MeasureReport, CSV_FILE};
+pub use report::{MeasureModel, JSON_FILE};
+pub use sequence::{measure_recording, MeasureReport, CSV_FILE};

@@ -3,9 +3,11 @@
 //! inputs only read; `measurements.csv`, the JSON document and the plots over frames.
 
 use super::frame::{measure_frame, FrameMeasurement, MeasureSetup};
+use super::report::{MeasureModel, JSON_FILE};
 use crate::error::{GlareError, Result};
 use crate::imaging::{write_atomic, FrameInput, FrameRef, Recording};
 use crate::plot::{self, Figure, ImageFormat, Series};
+use crate::progress::Progress;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -15,14 +17,19 @@ use std::time::Instant;
 /// Name of the table of results.
 pub const CSV_FILE: &str = "measurements.csv";
 
-/// What a measured recording produced.
+/// What a measured recording produced; serialised as `measurements.json` (see
+/// [`super::report`]).
 #[derive(Debug, Clone)]
 pub struct MeasureReport {
     /// One row per frame, in recording order (file, page).
     pub frames: Vec<FrameMeasurement>,
     /// Frames taken from an earlier run.
     pub reused: usize,
+    /// The CSV and the plots written (`outputs`).
     pub files: Vec<PathBuf>,
+    /// The output directory.
+    pub out_dir: PathBuf,
+    pub model: MeasureModel,
     pub elapsed_s: f64,
 }
 
@@ -57,19 +64,20 @@ fn fingerprint(p: &Path) -> String {
 }
 
 /// Measures every frame of `recording` (PNG/TIFF files, every page of a multi-page TIFF) into
-/// `out_dir`, in parallel and streaming; writes the CSV, the plots and, per frame,
-/// `frames/<name>.json` (reused when `resume` and the input file and setup are unchanged). A
-/// frame that cannot be read gets a flagged row; the others go on. `on_frame` is called once
-/// per finished frame.
+/// `out_dir`, in parallel and streaming; writes the CSV, the plots, `measurements.json` and,
+/// per frame, `frames/<name>.json` (reused when `resume` and the input file and setup are
+/// unchanged). A frame that cannot be read gets a flagged row; the others go on. `progress`
+/// counts frames (the total is announced first).
 pub fn measure_recording(
     setup: &MeasureSetup,
     recording: &Recording,
     out_dir: &Path,
     resume: bool,
     overlays: bool,
-    on_frame: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<MeasureReport> {
     let start = Instant::now();
+    progress.add_work(recording.frame_count() as u64);
     let cache = out_dir.join("frames");
     let mut dirs = vec![cache.clone()];
     if overlays {
@@ -152,7 +160,7 @@ pub fn measure_recording(
                 }
             }
         }
-        on_frame();
+        progress.work_done(1);
     });
     if let Some(e) = failure.into_inner().ok().flatten() {
         return Err(e);
@@ -182,12 +190,24 @@ pub fn measure_recording(
         write_atomic(&path, &plot::render(&fig, ImageFormat::Png)?)?;
         files.push(path);
     }
-    Ok(MeasureReport {
+    let mut report = MeasureReport {
         frames,
         reused,
         files,
-        elapsed_s: start.elapsed().as_secs_f64(),
-    })
+        out_dir: out_dir.to_path_buf(),
+        model: MeasureModel {
+            matrix: setup.matrix_origin.clone(),
+            saturation: setup.saturation,
+            scene: setup.scene.name.clone(),
+        },
+        elapsed_s: 0.0,
+    };
+    report.elapsed_s = start.elapsed().as_secs_f64();
+    write_atomic(
+        &out_dir.join(JSON_FILE),
+        report.to_json_string()?.as_bytes(),
+    )?;
+    Ok(report)
 }
 
 fn file_stem(p: &Path) -> String {
@@ -262,42 +282,6 @@ fn csv_table(setup: &MeasureSetup, frames: &[FrameMeasurement]) -> String {
         );
     }
     out
-}
-
-/// The JSON document of `--json`: `frames` with the keys (and more).
-pub fn frames_json(report: &MeasureReport) -> Value {
-    let frames: Vec<Value> = report
-        .frames
-        .iter()
-        .map(|m| {
-            json!({
-                "frame": m.frame,
-                "file": m.file,
-                "glare_points": m.glare_points.iter().map(|p| json!({
-                    "light": p.light, "p": p.p, "sensor_px": p.sensor_px,
-                    "intensity": p.intensity, "peak": p.peak, "clipped": p.clipped,
-                })).collect::<Vec<_>>(),
-                "delta_px": m.delta_px,
-                "aspect": m.shape.as_ref().map(|s| s.aspect),
-                "rotation_deg": m.shape.as_ref().map(|s| s.rotation_deg),
-                "uncertainty": {
-                    "aspect": m.shape.as_ref().map(|s| s.uncertainty_aspect),
-                    "rotation_deg": m.shape.as_ref().map(|s| s.uncertainty_rotation_deg),
-                },
-                "residual_px": m.shape.as_ref().map(|s| s.residual_px),
-                "flags": m.flags,
-                "contour": m.silhouette.as_ref().map(|s| json!({
-                    "axis_u_px": s.axis_u_px, "centre_v_px": s.centre_v_px,
-                    "width_px": s.width_px, "height_px": s.height_px, "points": s.contour_px.len(),
-                })),
-                "mean_intensity": m.mean_intensity,
-                "clipped_pixels": m.clipped_pixels,
-                "shape_model": m.shape.as_ref().map(|s| s.statement.clone()),
-                "error": m.error,
-            })
-        })
-        .collect();
-    json!({ "frames": frames })
 }
 
 /// Plots over frames: intensity per light (paper Fig. 11), Δ per light, (A, φ).

@@ -381,6 +381,7 @@ pub struct BenchReport {
 
 /// Runs the workloads of `options`, the FMA peak, and the ratios to the peer times given.
 pub fn run(options: BenchOptions) -> Result<BenchReport> {
+    options.validate()?;
     let start = Instant::now();
     let kernel = simd::selection()?.name();
     let angles = match options.workloads {

@@ -43,6 +43,7 @@
 
 mod amplitudes;
 pub mod bench;
+mod bench_table;
 mod coefficients;
 mod efficiencies;
 pub(crate) mod kernel;

@@ -29,6 +29,7 @@ mod colour;
 pub mod lateral;
 
 mod frame;
+mod job;
 pub mod noise;
 pub mod optics;
 pub mod preview;
@@ -38,6 +39,7 @@ mod truth;
 
 pub use colour::{light_names, scene_transfer_matrix, CAMERA_CSV, LENS_CSV};
 pub use frame::{frame_stem, render_frame, RenderSettings, RenderedFrame, Renderer};
+pub use job::{RenderJob, RenderSummary};
 pub use schedule::{FrameParams, Schedule, ScheduleText, ScheduleValue};
 pub use sequence::{render_sequence, FrameFormat, FrameOutcome, SequenceReport};
 pub use truth::{FrameTruth, TruthGlarePoint};

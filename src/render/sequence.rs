@@ -5,6 +5,7 @@ use super::frame::{frame_stem, Renderer};
 use super::schedule::FrameParams;
 use crate::error::{GlareError, Result};
 use crate::imaging::{write_atomic, write_frame};
+use crate::progress::Progress;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -61,17 +62,18 @@ pub struct SequenceReport {
 }
 
 /// Renders `frames` into `out_dir` (created if missing) as `format` files. With `resume`,
-/// frames whose image and truth file both exist are skipped. `on_frame` is called once per
-/// finished frame.
+/// frames whose image and truth file both exist are skipped. `progress` counts frames (the
+/// total is announced first).
 pub fn render_sequence(
     renderer: &Renderer,
     frames: &[FrameParams],
     out_dir: &Path,
     format: FrameFormat,
     resume: bool,
-    on_frame: &(dyn Fn() + Sync),
+    progress: &dyn Progress,
 ) -> Result<SequenceReport> {
     let start = Instant::now();
+    progress.add_work(frames.len() as u64);
     std::fs::create_dir_all(out_dir).map_err(|e| GlareError::Io {
         path: out_dir.display().to_string(),
         message: e.to_string(),
@@ -84,7 +86,7 @@ pub fn render_sequence(
             let file = out_dir.join(format!("{stem}.{}", format.extension()));
             let truth_file = out_dir.join(format!("{stem}.truth.json"));
             if resume && file.is_file() && truth_file.is_file() {
-                on_frame();
+                progress.work_done(1);
                 return Ok(FrameOutcome {
                     frame: stem,
                     file,
@@ -102,7 +104,7 @@ pub fn render_sequence(
             // truth last: a frame counts as done only when both files are there
             write_frame(&file, &frame.frame)?;
             write_atomic(&truth_file, &truth)?;
-            on_frame();
+            progress.work_done(1);
             Ok(FrameOutcome {
                 frame: stem,
                 file,

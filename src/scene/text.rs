@@ -117,6 +117,24 @@ pub fn list<T: std::str::FromStr>(field: &str, text: &str, allowed: &str) -> Res
         .collect()
 }
 
+/// `name=path`, or a bare `path` named by its file stem (`--lights`, `--light`): e.g.
+/// `red=spectra/red_632.csv` or `spectra/red_632.csv` (name `red_632`).
+pub fn named_path(field: &str, text: &str) -> Result<(String, std::path::PathBuf)> {
+    let (name, path) = match text.split_once('=') {
+        Some((n, p)) => (n.trim().to_string(), std::path::PathBuf::from(p.trim())),
+        None => {
+            let p = std::path::PathBuf::from(text.trim());
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+            (stem.unwrap_or_default(), p)
+        }
+    };
+    if name.is_empty() || path.as_os_str().is_empty() {
+        let allowed = "name=path or a file path (a non-empty name and path, e.g. red=red_632.csv)";
+        return Err(GlareError::invalid(field, text, allowed));
+    }
+    Ok((name, path))
+}
+
 /// `LO:HI` as two numbers, e.g. `-4:3`.
 pub fn lo_hi(field: &str, text: &str) -> Result<(f64, f64)> {
     let bad = || GlareError::invalid(field, text, "LO:HI, e.g. -8:6");

@@ -29,6 +29,7 @@
 mod camera;
 mod csv;
 mod dispersion;
+mod matrix_report;
 mod parametric;
 mod quadrature;
 mod transfer;

@@ -1,0 +1,55 @@
+//! Up-front cost of the frame-by-frame commands (render, measure, correct, calibrate,
+//! crosstalk-metric), so that a long run can say how long it will take before it starts.
+//!
+//! The constants are core-seconds per frame megapixel, measured on this project's machine
+//! (Intel Xeon @ 2.00GHz, 2 cores, AVX-512) with the release-like dev profile: 8 frames of the
+//! paper's rig at 1024×1024, 2 threads, machine load ≈ 2 — `glare render` 2.0 s, `glare
+//! measure --fresh` 0.9 s, `glare correct` (PNG) 0.53 s, `glare crosstalk-metric` 0.2 s;
+//! benches/render.rs (criterion, one frame) gave 318 ms (sessile) to 578 ms (free sphere, full
+//! Mie images) per render frame and 107 ms per measured frame. An estimate, not a promise: a
+//! free sphere renders up to 2× slower, a loaded machine slower still.
+
+use super::Recording;
+
+/// What is done per frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameWork {
+    /// `glare render`: light transport, colour, noise, a 16-bit PNG/TIFF and the truth file.
+    Render,
+    /// `glare measure`: correction, contour, spots, orders, the (A, φ) inverse.
+    Measure,
+    /// `glare correct`: C·I per pixel, one 16-bit image per light and the mask.
+    Correct,
+    /// `glare calibrate`, `glare crosstalk-metric`: reading the frame and channel statistics.
+    Statistics,
+}
+
+impl FrameWork {
+    /// Core-seconds per megapixel of one frame (see the module's measurements).
+    pub fn core_seconds_per_megapixel(self) -> f64 {
+        match self {
+            FrameWork::Render => 0.48,
+            FrameWork::Measure => 0.22,
+            FrameWork::Correct => 0.13,
+            FrameWork::Statistics => 0.05,
+        }
+    }
+
+    /// Estimated wall seconds for `frames` frames of `pixels` each, the frames spread over
+    /// the rayon threads.
+    pub fn estimate_s(self, frames: usize, pixels: u64) -> f64 {
+        let threads = rayon::current_num_threads().clamp(1, frames.max(1));
+        frames as f64 * pixels as f64 * 1e-6 * self.core_seconds_per_megapixel() / threads as f64
+    }
+}
+
+impl Recording {
+    /// Estimated wall seconds for `work` on every frame (the frame size of the first readable
+    /// header; 0 when none is readable).
+    pub fn estimate_s(&self, work: FrameWork) -> f64 {
+        let pixels = self
+            .reference_size()
+            .map_or(0, |((w, h), _)| w as u64 * h as u64);
+        work.estimate_s(self.frame_count(), pixels)
+    }
+}
