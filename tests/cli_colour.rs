@@ -198,6 +198,7 @@ fn correct_reports_bad_frames_by_name_processes_the_rest_and_resumes() {
         &s(&out),
         "--dark",
         "100",
+        "--quiet",
         "--json",
     ];
     let (stdout, err) = fails_with_2(&args);
@@ -331,6 +332,7 @@ fn calibrate_builds_the_matrix_and_reports_frames_and_excluded_pixels() {
             "99.9",
             "--dark",
             "100",
+            "--quiet",
             "--json",
             "--out",
             &s(&t),
@@ -402,6 +404,7 @@ fn crosstalk_metric_table_plot_and_unknown_light() {
         &s(&plot),
         "--csv",
         &s(&csv),
+        "--quiet",
         "--json",
     ]);
     let m = &v["metric"];

@@ -21,7 +21,7 @@ fn run_ok(cmd: &mut Command) -> String {
 fn default_scene_renders_and_measures_back() {
     let dir = tempfile::tempdir().unwrap();
     let (frames, measured) = (dir.path().join("frames"), dir.path().join("measured"));
-    run_ok(glare().args(["render", "--out"]).arg(&frames));
+    run_ok(glare().args(["render", "--quiet", "--out"]).arg(&frames));
     let png = frames.join("frame_00000.png");
     let truth: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(frames.join("frame_00000.truth.json")).unwrap(),
@@ -49,7 +49,7 @@ fn default_scene_renders_and_measures_back() {
 
     let text = run_ok(
         glare()
-            .args(["measure", "--json", "--input"])
+            .args(["measure", "--quiet", "--json", "--input"])
             .arg(&frames)
             .arg("--out")
             .arg(&measured),

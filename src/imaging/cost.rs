@@ -4,7 +4,8 @@
 //! The constants are core-seconds per frame megapixel, measured on this project's machine
 //! (Intel Xeon @ 2.00GHz, 2 cores, AVX-512) with the release-like dev profile: 8 frames of the
 //! paper's rig at 1024×1024, 2 threads, machine load ≈ 2 — `glare render` 2.0 s, `glare
-//! measure --fresh` 0.9 s, `glare correct` (PNG) 0.53 s, `glare crosstalk-metric` 0.2 s;
+//! measure --fresh` 0.9 s, `glare correct` (PNG) 0.53 s, `glare crosstalk-metric` 0.31 s,
+//! `glare calibrate --mean` 1.27 s for 24 frames (load ≈ 4);
 //! benches/render.rs (criterion, one frame) gave 318 ms (sessile) to 578 ms (free sphere, full
 //! Mie images) per render frame and 107 ms per measured frame. An estimate, not a promise: a
 //! free sphere renders up to 2× slower, a loaded machine slower still.
@@ -31,7 +32,7 @@ impl FrameWork {
             FrameWork::Render => 0.48,
             FrameWork::Measure => 0.22,
             FrameWork::Correct => 0.13,
-            FrameWork::Statistics => 0.05,
+            FrameWork::Statistics => 0.09,
         }
     }
 
