@@ -1,5 +1,7 @@
 //! The van de Hulst–Wang image engine against integrands with closed-form answers.
 
+mod common;
+
 use glare::glare::PeakCriteria;
 use glare::glare::{
     attribute_peaks, find_peaks, glare_image, spectral_image, AmplitudeSource, FnAmplitudes,
@@ -621,24 +623,13 @@ fn survey_panel_order_cost() {
 
 // ---- the `glare image` command (Lorenz–Mie amplitudes) ----
 
-fn glare_cmd(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_glare"))
-        .args(args)
-        .output()
-        .expect("run glare")
-}
+use common::glare as glare_cmd;
 
 fn image_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["image"];
     all.extend_from_slice(args);
     all.push("--json");
-    let out = glare_cmd(&all);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
+    common::json_of(&all)
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {

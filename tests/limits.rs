@@ -281,3 +281,28 @@ fn grids_orders_and_tolerances_share_their_validators() {
         "0",
     );
 }
+
+#[test]
+fn image_and_debye_orders_share_one_syntax() {
+    use glare::scene::text;
+    use glare::study::image::parse_orders;
+    assert_eq!(parse_orders("0:3,7").unwrap(), vec![0, 1, 2, 3, 7]);
+    assert_eq!(parse_orders("3,0,3").unwrap(), vec![0, 3]);
+    assert_eq!(parse_orders("all").unwrap(), (0..=7).collect::<Vec<_>>());
+    assert_eq!(
+        parse_orders("0:4").unwrap(),
+        text::orders("orders", "0:4", 50).unwrap()
+    );
+    for bad in ["", "a", "3:1", "0:99999999999", "-1", "1.5"] {
+        let msg = parse_orders(bad).unwrap_err().to_string();
+        assert!(msg.contains("orders"), "{bad}: {msg}");
+    }
+}
+
+#[test]
+fn the_default_w_range_text_is_the_default_grid() {
+    let parsed = glare::study::image::parse_w_range(glare::glare::DEFAULT_W_RANGE).unwrap();
+    let grid = glare::glare::default_w_grid();
+    assert_eq!(parsed.len(), grid.len());
+    assert!(parsed.iter().zip(&grid).all(|(a, b)| (a - b).abs() < 1e-12));
+}

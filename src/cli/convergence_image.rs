@@ -28,7 +28,7 @@ pub struct ConvergenceImageArgs {
     #[arg(long, default_value_t = paper::HALF_APERTURE_DEG)]
     pub half_aperture_deg: f64,
     /// Image coordinates w as start:stop:step.
-    #[arg(long, default_value = "-1.2:1.2:0.0024", allow_hyphen_values = true)]
+    #[arg(long, default_value = glare::glare::DEFAULT_W_RANGE, allow_hyphen_values = true)]
     pub w_range: String,
     /// Highest Debye order P of the partial sums p = 0…P compared with Mie.
     #[arg(long, default_value_t = 20)]

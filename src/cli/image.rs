@@ -27,14 +27,14 @@ pub struct ImageArgs {
     #[command(flatten)]
     pub lens: LensArgs,
     /// Image coordinates w as start:stop:step.
-    #[arg(long, default_value = "-1.2:1.2:0.0024", allow_hyphen_values = true)]
+    #[arg(long, default_value = glare::glare::DEFAULT_W_RANGE, allow_hyphen_values = true)]
     pub w_range: String,
     /// Quadrature tolerance: intensity error relative to the image's peak.
     #[arg(long, default_value_t = 1e-6)]
     pub tolerance: f64,
     #[command(flatten)]
     pub spectral: SpectrumArgs,
-    /// Debye orders to image separately, e.g. `0,2,3` or `all` (= 0…7): per-order images and
+    /// Debye orders to image separately, e.g. `0,2,3`, `0:4` or `all` (= 0…7): per-order images and
     /// the order that dominates each peak. With --spectrum the orders (and the rest) are summed
     /// over λ separately and added incoherently.
     #[arg(long)]

@@ -195,6 +195,9 @@ impl Lens {
 /// Largest |w| accepted (the droplet's projection spans −1 … 1).
 pub const MAX_ABS_W: f64 = 1000.0;
 
+/// The default w grid as the CLI's `--w-range` text (start:stop:step of [`default_w_grid`]).
+pub const DEFAULT_W_RANGE: &str = "-1.2:1.2:0.0024";
+
 /// The default w grid: −1.2 … 1.2 in steps of 0.0024 (1001 points).
 pub fn default_w_grid() -> Vec<f64> {
     (0..=1000).map(|k| -1.2 + 0.0024 * k as f64).collect()

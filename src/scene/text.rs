@@ -87,13 +87,32 @@ pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<
 /// `0,1,2,3`, `0:7`, `0,2:4` → sorted distinct orders p, each ≤ `max_order`, at least one.
 pub fn orders(field: &str, text: &str, max_order: usize) -> Result<Vec<usize>> {
     let allowed = format!("orders p as a,b,c list or lo:hi range, 0 ≤ p ≤ {max_order}");
-    let bad = || GlareError::invalid(field, text, allowed.clone());
+    let out = order_items(field, text, &allowed)?;
+    if out.last().is_some_and(|&p| p > max_order) {
+        return Err(GlareError::invalid(field, text, allowed));
+    }
+    Ok(out)
+}
+
+/// Orders as `a,b,c` and/or inclusive `lo:hi` ranges, sorted and distinct, without an upper
+/// limit (the caller checks it, e.g. [`super::limits::image_orders`]).
+pub fn order_list(field: &str, text: &str) -> Result<Vec<usize>> {
+    order_items(
+        field,
+        text,
+        "orders p ≥ 0 as an a,b,c list and/or lo:hi ranges, e.g. 0,2,3 or 0:7",
+    )
+}
+
+fn order_items(field: &str, text: &str, allowed: &str) -> Result<Vec<usize>> {
+    let bad = || GlareError::invalid(field, text, allowed);
     let mut out = Vec::new();
     for part in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (lo, hi) = part.split_once(':').unwrap_or((part, part));
         let lo: usize = lo.trim().parse().map_err(|_| bad())?;
         let hi: usize = hi.trim().parse().map_err(|_| bad())?;
-        if lo > hi || hi > max_order {
+        // a range is refused before it is expanded, so `0:99999999999` costs nothing
+        if lo > hi || hi - lo > 10_000 {
             return Err(bad());
         }
         out.extend(lo..=hi);

@@ -91,20 +91,13 @@ pub fn lens_from_options(
     }
 }
 
-/// Debye orders from `0,2,3` or `all` (= [`DEFAULT_ORDERS`]); repeats are dropped.
+/// Debye orders from `0,2,3`, ranges `0:7`, or `all` (= [`DEFAULT_ORDERS`]); sorted, repeats
+/// dropped (the syntax of `glare debye --orders`, [`crate::scene::text::order_list`]).
 pub fn parse_orders(text: &str) -> Result<Vec<usize>> {
     if text.trim() == "all" {
         return Ok(DEFAULT_ORDERS.to_vec());
     }
-    let mut orders = Vec::new();
-    for part in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-        let p: usize = part.parse().map_err(|_| {
-            GlareError::invalid("orders", text, "a list of orders p ≥ 0 like 0,2,3, or all")
-        })?;
-        if !orders.contains(&p) {
-            orders.push(p);
-        }
-    }
+    let orders = crate::scene::text::order_list("orders", text)?;
     check_orders(&orders)?;
     Ok(orders)
 }
