@@ -47,6 +47,63 @@ fn sweep_crashes_stay_fixed() {
     replay("sweep", glare::fuzz_check::sweep);
 }
 
+/// Replays the byte inputs of the structured target (`scene_values`, not text).
+#[test]
+fn scene_values_crashes_stay_fixed() {
+    let dir =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz-regressions/scene_values");
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "md") {
+            continue;
+        }
+        if let Err(e) = glare::fuzz_check::scene_values(&std::fs::read(&path).unwrap()) {
+            assert!(!e.to_string().is_empty(), "{}: empty error", path.display());
+        }
+    }
+}
+
+/// A fast version of the structured fuzz target in the default suite: pseudo-random bytes
+/// (a fixed-seed xorshift) give scenes across the validator's edges; each returns Ok or an
+/// error, and enough of them are valid that the planning and GO paths really run.
+#[test]
+fn structured_scenes_from_pseudorandom_bytes_plan_or_refuse() {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut accepted, mut refused) = (0, 0);
+    for _ in 0..400 {
+        // sparse bytes: most draws keep the rig's value, so some scenes stay valid
+        let bytes: Vec<u8> = (0..160)
+            .map(|_| {
+                let r = next();
+                if r % 16 == 0 {
+                    (r >> 8) as u8
+                } else {
+                    0
+                }
+            })
+            .collect();
+        match glare::fuzz_check::scene_values(&bytes) {
+            Ok(()) => accepted += 1,
+            Err(e) => {
+                assert!(!e.to_string().is_empty());
+                refused += 1;
+            }
+        }
+    }
+    assert!(
+        accepted >= 20 && refused >= 20,
+        "{accepted} accepted, {refused} refused"
+    );
+    // no bytes at all: the paper rig itself
+    glare::fuzz_check::scene_values(&[]).unwrap();
+}
+
 #[test]
 fn the_committed_files_pass_the_fuzz_checks() {
     // the seeds of the fuzz corpus: the repository's own files are accepted
