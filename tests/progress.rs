@@ -227,3 +227,24 @@ fn orders_wave_answer_reports_progress_and_matches_the_untracked_call() {
     assert_eq!(a.visible_orders, b.visible_orders);
     assert_eq!(a.orders.len(), b.orders.len());
 }
+
+#[test]
+fn a_light_off_the_plane_is_estimated_at_its_scattering_angle() {
+    use glare::geometry::{LightPosition, Side};
+    use glare::study::image::estimate_light;
+    let light = LightPosition {
+        azimuth_deg: 95.0,
+        elevation_deg: 45.0,
+        side: Side::Right,
+    };
+    let theta_s = light.scattering_angle_deg();
+    assert!((theta_s - 95.0).abs() > 1.0);
+    let at_light = estimate_light(&light, &request(Some(vec![0, 1]))).unwrap();
+    let at_theta = estimate(&ImageRequest {
+        theta_deg: theta_s,
+        ..request(Some(vec![0, 1]))
+    })
+    .unwrap();
+    assert_eq!(at_light.estimated_s, at_theta.estimated_s);
+    assert_eq!(at_light.quadrature_points, at_theta.quadrature_points);
+}

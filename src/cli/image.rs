@@ -103,11 +103,7 @@ pub fn run(args: ImageArgs) -> Result<()> {
     let timer = Timer::start();
     let request = request(&args)?;
     let light = args.light.position(args.theta)?;
-    // the estimate at the light's scattering angle, where the image is computed
-    let estimate = lib::estimate(&ImageRequest {
-        theta_deg: light.scattering_angle_deg(),
-        ..request.clone()
-    })?;
+    let estimate = lib::estimate_light(&light, &request)?;
     if let Some(budget) = args.cost.max_seconds {
         estimate.check_budget(budget)?;
     }

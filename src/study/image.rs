@@ -654,6 +654,18 @@ pub fn estimate(request: &ImageRequest) -> Result<ImageEstimate> {
     })
 }
 
+/// [`estimate`] of the image of the light at `light` (taken at its scattering angle Θ, where
+/// [`compute_light_image`] computes it).
+pub fn estimate_light(
+    light: &crate::geometry::LightPosition,
+    request: &ImageRequest,
+) -> Result<ImageEstimate> {
+    estimate(&ImageRequest {
+        theta_deg: light.scattering_angle_deg(),
+        ..request.clone()
+    })
+}
+
 /// `0,2,3`, or `all` for the default orders 0…7.
 fn orders_text(list: &[usize]) -> String {
     if list == DEFAULT_ORDERS {
