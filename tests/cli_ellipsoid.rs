@@ -295,6 +295,37 @@ fn bad_input_exits_2_naming_the_field() {
             "--rotation",
         ),
         (
+            vec!["ellipsoid", "sweep", "--aspect", "1:2:x"],
+            "--aspect = 1:2:x",
+        ),
+        (
+            // ≈ 1.8e6 points: seconds, above a half-second budget
+            vec![
+                "ellipsoid",
+                "sweep",
+                "--aspect",
+                "1:3:0.001",
+                "--rotation",
+                "0:180:0.2",
+                "--max-seconds",
+                "0.5",
+                "--quiet",
+            ],
+            "fewer aspects",
+        ),
+        (
+            vec![
+                "ellipsoid",
+                "study",
+                concat!(env!("CARGO_MANIFEST_DIR"), "/studies/ellipsoid.toml"),
+                "--out",
+                "/nonexistent/never-written",
+                "--max-seconds",
+                "1e-6",
+            ],
+            "fewer rotations",
+        ),
+        (
             vec![
                 "ellipsoid",
                 "sweep",

@@ -247,3 +247,106 @@ fn model_convergence_orders_the_models() {
         .all(|m| m.seconds.is_finite() && m.seconds >= 0.0));
     assert_eq!(glare::hierarchy::convergence_figures(&study).len(), 1);
 }
+
+#[test]
+fn answer_for_a_drop_resolves_x_and_m_as_the_sphere_answer() {
+    use glare::hierarchy::{answer, answer_for_drop, DropQuery};
+    use glare::scene::input::MediaChoice;
+    let media = |medium: &str| MediaChoice {
+        medium: medium.into(),
+        surrounding: "constant:1.00027".into(),
+        temperature_c: 20.0,
+    };
+    let drop = DropQuery {
+        diameter_mm: 2.0,
+        wavelength_nm: 632.0,
+        index: None,
+        media: media("constant:1.3321256"),
+    };
+    let selection = Selection::parse("go", 1e-2).unwrap();
+    let a = answer_for_drop(&drop, 140.0, 4, selection, 1e-3).unwrap();
+    // x = π d n / λ in the surrounding medium, m = n_drop / n_surrounding
+    let x = std::f64::consts::PI * 2e-3 * 1.00027 / 632e-9;
+    let m = 1.3321256 / 1.00027;
+    assert!((a.x - x).abs() < 1e-9 * x && (a.m_relative - m).abs() < 1e-15);
+    let b = answer(
+        Sphere::new(a.x, a.m_relative).unwrap(),
+        140.0,
+        4,
+        selection,
+        1e-3,
+    )
+    .unwrap();
+    assert_eq!(a.orders, b.orders);
+    // the model line ends with where m came from, worded as go_index words it
+    let (_, from) = drop.media.go_index(None, Some(632.0)).unwrap();
+    assert_eq!(a.model, format!("{}; m from {from}", b.model));
+    // absorbing: GO uses Re m and says so, as go_index does
+    let wet = DropQuery {
+        media: media("constant:1.33+1e-4i"),
+        ..drop.clone()
+    };
+    let (_, from) = wet.media.go_index(None, Some(632.0)).unwrap();
+    let w = answer_for_drop(&wet, 140.0, 4, selection, 1e-3).unwrap();
+    assert!(
+        w.model.ends_with(&format!("m from {from}")) && from.contains("Im(m)"),
+        "{}",
+        w.model
+    );
+    // a given index: m is it, x still from the surrounding medium
+    let given = DropQuery {
+        index: Some(1.5),
+        ..drop.clone()
+    };
+    let g = answer_for_drop(&given, 140.0, 4, selection, 1e-3).unwrap();
+    assert_eq!(g.m_relative, 1.5);
+    assert!((g.x - x).abs() < 1e-9 * x);
+    assert!(
+        g.model.ends_with("m from given relative index"),
+        "{}",
+        g.model
+    );
+    // bad input names the field
+    for (bad, field) in [
+        (
+            DropQuery {
+                wavelength_nm: -1.0,
+                ..drop.clone()
+            },
+            "wavelength",
+        ),
+        (
+            DropQuery {
+                diameter_mm: 0.0,
+                ..drop.clone()
+            },
+            "diameter",
+        ),
+        (
+            DropQuery {
+                index: Some(1.0),
+                ..drop.clone()
+            },
+            "index",
+        ),
+        (
+            DropQuery {
+                media: media("constant:1.00027"),
+                ..drop.clone()
+            },
+            "m_relative",
+        ),
+        (
+            DropQuery {
+                media: media("unobtainium"),
+                ..drop.clone()
+            },
+            "unobtainium",
+        ),
+    ] {
+        let e = answer_for_drop(&bad, 140.0, 4, selection, 1e-3)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    }
+}

@@ -796,3 +796,49 @@ fn bad_input_names_the_field() {
     .to_string();
     assert!(m.contains("elevation_deg") && m.contains("100"), "{m}");
 }
+
+#[test]
+fn placement_options_for_a_scene_and_the_typed_report() {
+    let mut scene = paper_scene();
+    scene.study.pmax = 7;
+    scene.study.visibility_threshold = 2e-3;
+    let o = PlacementOptions::for_scene(&scene, 1.5, 11).unwrap();
+    assert_eq!((o.go.pmax, o.go.threshold), (7, 2e-3));
+    assert_eq!((o.alignment_tolerance_deg, o.box_points), (1.5, 11));
+    let d = PlacementOptions::default();
+    assert_eq!(o.elevation_curve_deg, d.elevation_curve_deg);
+    assert_eq!(o.go.divergence_tolerance_deg, d.go.divergence_tolerance_deg);
+    // `recommend` is `recommend_with` on the scene's options at the default tolerance
+    let mut a = rig::recommend(&scene).unwrap();
+    let d_opts = PlacementOptions::for_scene(&scene, 2.0, 21).unwrap();
+    let b = rig::recommend_with(&scene, &d_opts).unwrap();
+    a.elapsed_s = b.elapsed_s;
+    assert_eq!(a, b);
+    // bad values name their field
+    for (tol, n, field) in [
+        (-1.0, 21, "alignment_tolerance_deg"),
+        (2.0, 1, "box_points"),
+        (f64::NAN, 21, "alignment_tolerance_deg"),
+    ] {
+        let m = PlacementOptions::for_scene(&scene, tol, n)
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains(field), "{m}");
+    }
+    scene.study.pmax = 1_000_000;
+    let m = PlacementOptions::for_scene(&scene, 2.0, 21)
+        .unwrap_err()
+        .to_string();
+    assert!(m.contains("study.pmax") && m.contains("1000000"), "{m}");
+    // the report is the recommendation's keys plus `plots`
+    let report = rig::RecommendReport {
+        recommendation: b.clone(),
+        plots: vec!["a.png".into()],
+    };
+    let v = serde_json::to_value(&report).unwrap();
+    let r = serde_json::to_value(&b).unwrap();
+    assert_eq!(v["plots"], serde_json::json!(["a.png"]));
+    for (k, value) in r.as_object().unwrap() {
+        assert_eq!(&v[k], value, "{k}");
+    }
+}

@@ -4,9 +4,8 @@
 use crate::cli::common::{self, MediumArgs, Timer};
 use anyhow::Result;
 use clap::Args;
-use glare::medium;
 use glare::report::dispersion::dispersion_table;
-use glare::scene::input;
+use glare::scene::{input, Media};
 use glare::spectrum::{self, DispersionReport};
 use std::path::PathBuf;
 
@@ -42,15 +41,14 @@ pub fn run(args: DispersionArgs) -> Result<()> {
     let timer = Timer::start();
     let peak_fwhm = args.peak.zip(args.fwhm);
     let (band, definition) = input::led_band(peak_fwhm, args.spectrum.as_deref(), &args.band)?;
-    let particle = medium::model_by_name(&args.medium.medium, args.medium.temperature)?;
-    let surrounding = medium::model_by_name(&args.medium.surrounding, args.medium.temperature)?;
-    let d = spectrum::band_dispersion(
-        particle.as_ref(),
-        surrounding.as_ref(),
-        band,
-        args.pmax,
-        args.samples,
-    )?;
+    let (medium, surrounding, t) = (
+        &args.medium.medium,
+        &args.medium.surrounding,
+        args.medium.temperature,
+    );
+    let media = Media::resolve(medium, surrounding, &[t])?;
+    let (particle, surrounding_model) = media.models(t)?;
+    let d = spectrum::band_dispersion(particle, surrounding_model, band, args.pmax, args.samples)?;
     let spectrum = args.spectrum.as_ref().map(|p| p.display().to_string());
     let r = DispersionReport::new(d, definition, spectrum, timer.elapsed_s());
     if args.json {
@@ -58,7 +56,6 @@ pub fn run(args: DispersionArgs) -> Result<()> {
         // (printed directly it would appear twice) and the keys come out sorted
         return common::print_json(&glare::report::json_value(&r, "dispersion")?);
     }
-    let (medium, surrounding) = (&args.medium.medium, &args.medium.surrounding);
     print!("{}", dispersion_table(&r, medium, surrounding));
     Ok(())
 }

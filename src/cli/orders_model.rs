@@ -4,7 +4,7 @@
 use super::common::{print_json, Timer};
 use super::orders::OrdersArgs;
 use anyhow::{bail, Result};
-use glare::hierarchy::{answer, Selection, Sphere};
+use glare::hierarchy::{answer_for_drop, DropQuery, Selection};
 use glare::report::orders;
 use glare::GlareError;
 
@@ -39,24 +39,23 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
             "--model with --wavelength NM (the size parameter needs λ)"
         ));
     };
-    let (m, index_model) = args.medium.go_index(args.index, args.wavelength)?;
-    let n_surrounding = args.medium.relative_index(wavelength)?.n_surrounding.re;
-    let x = glare::units::size_parameter(args.diameter_mm, wavelength, n_surrounding)?;
-    let result = answer(
-        Sphere::new(x, m)?,
-        theta,
-        args.pmax,
-        selection,
-        args.threshold,
-    )?;
-    let model = format!("{}; m from {index_model}", result.model);
+    let drop = DropQuery {
+        diameter_mm: args.diameter_mm,
+        wavelength_nm: wavelength,
+        index: args.index,
+        media: args.medium.media(),
+    };
+    let result = answer_for_drop(&drop, theta, args.pmax, selection, args.threshold)?;
     if args.json {
         return print_json(&orders::model_answer_json(
             &result,
-            &model,
+            &result.model,
             timer.elapsed_s(),
         )?);
     }
-    print!("{}", orders::model_answer_table(&result, text, &model));
+    print!(
+        "{}",
+        orders::model_answer_table(&result, text, &result.model)
+    );
     Ok(())
 }

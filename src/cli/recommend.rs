@@ -8,7 +8,7 @@ use crate::cli::run::load_scene;
 use anyhow::Result;
 use clap::Args;
 use glare::plot;
-use glare::rig::{self, PlacementOptions};
+use glare::rig::{self, PlacementOptions, RecommendReport};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -36,13 +36,7 @@ pub struct RecommendArgs {
 
 pub fn run(args: RecommendArgs) -> Result<()> {
     let scene = load_scene(args.scene.as_ref())?;
-    let mut options = PlacementOptions {
-        alignment_tolerance_deg: args.tolerance,
-        box_points: args.box_points,
-        ..PlacementOptions::default()
-    };
-    options.go.pmax = glare::scene::limits::go_pmax("study.pmax", scene.study.pmax)?;
-    options.go.threshold = scene.study.visibility_threshold;
+    let options = PlacementOptions::for_scene(&scene, args.tolerance, args.box_points)?;
     let rec = rig::recommend_with(&scene, &options)?;
     glare::report::require_finite(&rec, "recommendation")?;
     let mut plots = Vec::new();
@@ -57,9 +51,12 @@ pub fn run(args: RecommendArgs) -> Result<()> {
         plots.push(path.display().to_string());
     }
     if args.json {
-        let mut v = serde_json::to_value(&rec)?;
-        v["plots"] = serde_json::json!(plots);
-        common::print_json(&v)?;
+        let report = RecommendReport {
+            recommendation: rec,
+            plots,
+        };
+        // through a Value: keys sorted, as before
+        common::print_json(&glare::report::json_value(&report, "recommendation")?)?;
     } else {
         print!("{}", rig::report::markdown(&rec, "#", &plots));
         println!("\n(computed in {:.2} s)", rec.elapsed_s);

@@ -76,14 +76,38 @@ pub use rig::{
     GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary, CONTOUR_POINTS_RANGE,
 };
 pub use study::{
-    run_study, study_plots, CurveExtremes, EllipsoidStudy, EllipsoidStudyResult, GridSpec,
-    ShapeSpec, StudyPlot, ViewsSpec,
+    run_study, run_study_tracked, study_plots, write_study, CurveExtremes, EllipsoidStudy,
+    EllipsoidStudyResult, GridSpec, LoadedStudy, ShapeSpec, StudyPlot, ViewsSpec,
 };
-pub use sweep::{sweep, sweep_figures, SweepCurve, SweepLight, SweepResult, MAX_SWEEP_POINTS};
+pub use sweep::{
+    sweep, sweep_figures, sweep_tracked, SweepCurve, SweepEstimate, SweepLight, SweepResult,
+    CHECKED_FORWARD_S, MAX_SWEEP_POINTS, SWEEP_POINT_BASE_S, SWEEP_POINT_LIGHT_S,
+};
 pub use transmit::{refract, solve_transmission, transmission_cross_section, Transmission};
 
 use crate::geometry::Side;
 use crate::scene::Scene;
+
+/// A result with the wall time of the call that produced it (`elapsed_s` beside the result's
+/// own keys in JSON).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Timed<T> {
+    #[serde(flatten)]
+    pub result: T,
+    pub elapsed_s: f64,
+}
+
+impl<T> Timed<T> {
+    /// Runs `compute`, timing it.
+    pub fn run(compute: impl FnOnce() -> crate::error::Result<T>) -> crate::error::Result<Self> {
+        let start = std::time::Instant::now();
+        let result = compute()?;
+        Ok(Timed {
+            result,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        })
+    }
+}
 
 /// The rig of the paper's section 4.2 (its renderings, Figs. 13–17): the paper's 2 mm water drop
 /// and camera, red light on the right and green on the left, both at azimuth θ = 95° and

@@ -4,11 +4,13 @@
 
 use super::drop::EllipsoidShape;
 use super::rig::{EllipsoidRig, ForwardOptions, ForwardResult};
-use super::sweep::{sweep, SweepResult};
+use super::sweep::{sweep_tracked, SweepEstimate, SweepResult};
 use crate::error::{require_positive, GlareError, Result};
-use crate::plot::Figure;
-use crate::scene::limits;
+use crate::plot::{Figure, ImageFormat};
+use crate::progress::{Progress, Silent};
+use crate::scene::{limits, Scene};
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 /// `[start, stop, step]` of a grid.
 pub type GridSpec = [f64; 3];
@@ -138,6 +140,29 @@ impl EllipsoidStudy {
         Ok(())
     }
 
+    /// Reads and checks the study file at `path` and loads the scene it names (relative to the
+    /// file's directory), or the built-in rig of section 4.2 ([`super::paper_encoding_scene`]).
+    pub fn load(path: &Path) -> Result<LoadedStudy> {
+        let read = |p: &Path, what: &str| {
+            std::fs::read_to_string(p).map_err(|e| GlareError::Io {
+                path: p.display().to_string(),
+                message: format!("reading the {what}: {e}"),
+            })
+        };
+        let study =
+            EllipsoidStudy::from_toml_str(&read(path, "study file")?, &path.display().to_string())?;
+        let scene = match &study.scene {
+            Some(name) => {
+                let scene_path = path.parent().unwrap_or(Path::new(".")).join(name);
+                let text = read(&scene_path, "scene file")?;
+                Scene::from_toml(&text, &scene_path.display().to_string())?
+            }
+            None => super::paper_encoding_scene(),
+        };
+        let rig = EllipsoidRig::from_scene(&scene)?;
+        Ok(LoadedStudy { study, scene, rig })
+    }
+
     /// The aspect ratios of the sweep.
     pub fn aspect_grid(&self) -> Result<Vec<f64>> {
         let [a, b, s] = self.aspects;
@@ -152,6 +177,33 @@ impl EllipsoidStudy {
     pub fn rotation_grid(&self) -> Result<Vec<f64>> {
         let [a, b, s] = self.rotations_deg;
         limits::grid("rotations_deg", a, b, s, 100_000)
+    }
+}
+
+/// A study file with the scene it names and that scene's rig ([`EllipsoidStudy::load`]).
+#[derive(Debug, Clone)]
+pub struct LoadedStudy {
+    pub study: EllipsoidStudy,
+    pub scene: Scene,
+    pub rig: EllipsoidRig,
+}
+
+impl LoadedStudy {
+    /// The study's cost before running it: the sweep and the checked views of Figs. 13/14.
+    pub fn estimate(&self) -> Result<SweepEstimate> {
+        let s = &self.study;
+        let views = s.fig13.rotations_deg.len() + 2;
+        Ok(SweepEstimate::new(
+            &self.rig,
+            s.aspect_grid()?.len(),
+            s.rotation_grid()?.len(),
+            views,
+        ))
+    }
+
+    /// [`run_study_tracked`] on the loaded rig.
+    pub fn run(&self, progress: &dyn Progress) -> Result<EllipsoidStudyResult> {
+        run_study_tracked(&self.study, &self.rig, &self.scene.name, progress)
     }
 }
 
@@ -190,6 +242,16 @@ pub fn run_study(
     rig: &EllipsoidRig,
     scene_name: &str,
 ) -> Result<EllipsoidStudyResult> {
+    run_study_tracked(study, rig, scene_name, &Silent)
+}
+
+/// [`run_study`], counting the sweep's (A, φ) points and the checked views in `progress`.
+pub fn run_study_tracked(
+    study: &EllipsoidStudy,
+    rig: &EllipsoidRig,
+    scene_name: &str,
+    progress: &dyn Progress,
+) -> Result<EllipsoidStudyResult> {
     let start = std::time::Instant::now();
     study.validate()?;
     let f3 = study.vertical_half_axis_mm;
@@ -202,15 +264,23 @@ pub fn run_study(
         rotation_deg,
         vertical_half_axis_mm: f3,
     };
+    let checked = study.fig13.rotations_deg.len() as u64 + 2;
+    progress.add_work(checked);
     let views = std::iter::once(0.0)
         .chain(study.fig13.rotations_deg.iter().copied())
-        .map(|phi| rig.forward(shape(study.fig13.aspect, phi), &options))
+        .map(|phi| {
+            let f = rig.forward(shape(study.fig13.aspect, phi), &options);
+            progress.work_done(1);
+            f
+        })
         .collect::<Result<Vec<_>>>()?;
     let one = rig.forward(
         shape(study.fig14.aspect, study.fig14.rotation_deg),
         &options,
     )?;
-    let sweep = sweep(rig, &study.aspect_grid()?, &study.rotation_grid()?, f3)?;
+    progress.work_done(1);
+    let (aspects, rotations) = (study.aspect_grid()?, study.rotation_grid()?);
+    let sweep = sweep_tracked(rig, &aspects, &rotations, f3, progress)?;
     let mut extremes = Vec::new();
     for light in &sweep.lights {
         for curve in &light.curves {
@@ -306,6 +376,37 @@ pub fn study_plots(result: &EllipsoidStudyResult) -> Result<Vec<StudyPlot>> {
             size: (1400, 600 * n17),
         },
     ])
+}
+
+/// Writes the study's images (`NAME-fig13.png` … or `.svg`) and `NAME.json` into `dir`
+/// (created if missing; each file through a temporary and a rename). Returns the paths.
+pub fn write_study(
+    result: &EllipsoidStudyResult,
+    dir: &Path,
+    format: ImageFormat,
+) -> Result<Vec<PathBuf>> {
+    let ext = match format {
+        ImageFormat::Svg => "svg",
+        ImageFormat::Png => "png",
+    };
+    crate::report::require_finite(result, "study JSON")?;
+    let name = &result.study.name;
+    let mut written = Vec::new();
+    for p in study_plots(result)? {
+        let path = dir.join(format!("{name}-{}.{ext}", p.key));
+        let bytes = crate::plot::render_grid(&p.figures, p.columns, p.size, format)?;
+        crate::report::write_atomic(&path, &bytes)?;
+        written.push(path);
+    }
+    let json = dir.join(format!("{name}.json"));
+    let mut bytes = serde_json::to_vec_pretty(result).map_err(|e| GlareError::Io {
+        path: json.display().to_string(),
+        message: e.to_string(),
+    })?;
+    bytes.push(b'\n');
+    crate::report::write_atomic(&json, &bytes)?;
+    written.push(json);
+    Ok(written)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@ use super::drop::EllipsoidShape;
 use super::rig::{EllipsoidRig, ForwardOptions};
 use crate::error::{GlareError, Result};
 use crate::plot::{palette, Figure, Series};
+use crate::progress::{Progress, Silent};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -40,12 +41,117 @@ pub struct SweepResult {
 /// At most this many forward solutions per sweep.
 pub const MAX_SWEEP_POINTS: usize = 2_000_000;
 
-/// Computes Δ for every light over `aspects` × `rotations_deg` (rayon over the aspects).
+/// CPU seconds of one lean sweep point (8-point contour, no uniqueness check) before its glare
+/// points: the contour and the backlight's p = 1 transmission (counted even without a
+/// backlight, an upper bound). Measured with `glare ellipsoid sweep` over 801 A × 181 φ (the
+/// paper's section 4.2 rig, release build, user time over points) on an Intel Xeon @ 2.00GHz,
+/// 2 cores, AVX-512: 8.1 µs with one lateral light, 9.5 µs with two.
+pub const SWEEP_POINT_BASE_S: f64 = 6.7e-6;
+/// CPU seconds of one lateral light's p = 0 reflection at one sweep point (same measurement).
+pub const SWEEP_POINT_LIGHT_S: f64 = 1.4e-6;
+/// CPU seconds of one forward solution with the uniqueness check and a 120-point contour (the
+/// study's views; criterion `ellipsoid/forward (uniqueness checked, …)` on the same CPU: 62 µs).
+pub const CHECKED_FORWARD_S: f64 = 6.2e-5;
+
+/// What a sweep or study will compute and its estimated wall time, before running it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepEstimate {
+    pub aspects: usize,
+    pub rotations: usize,
+    /// Lateral lights (p = 0) plus the backlight (p = 1).
+    pub lights: usize,
+    /// Forward solutions with the uniqueness check (the study's views), besides the sweep.
+    pub checked_forwards: usize,
+    /// Rayon threads the estimate divides the work over.
+    pub threads: usize,
+    pub estimated_s: f64,
+    /// How the estimate is made (the per-point constants and their CPU).
+    pub model: String,
+}
+
+impl SweepEstimate {
+    /// The estimate for `aspects` × `rotations` lean points on `rig`, plus `checked_forwards`.
+    pub fn new(
+        rig: &EllipsoidRig,
+        aspects: usize,
+        rotations: usize,
+        checked_forwards: usize,
+    ) -> SweepEstimate {
+        let threads = rayon::current_num_threads().max(1);
+        let lateral = rig.lights.len();
+        let point_s = SWEEP_POINT_BASE_S + lateral as f64 * SWEEP_POINT_LIGHT_S;
+        let points = (aspects * rotations) as f64;
+        // the points run in parallel; the checked views run one after another
+        let estimated_s =
+            points * point_s / threads as f64 + checked_forwards as f64 * CHECKED_FORWARD_S;
+        SweepEstimate {
+            aspects,
+            rotations,
+            lights: lateral + usize::from(rig.backlight.is_some()),
+            checked_forwards,
+            threads,
+            estimated_s,
+            model: format!(
+                "{point_s:.1e} CPU s per (A, φ) point ({SWEEP_POINT_BASE_S:.1e} s + \
+                 {SWEEP_POINT_LIGHT_S:.1e} s per lateral light) over {threads} threads, \
+                 {CHECKED_FORWARD_S:.1e} s per checked view; measured on an Intel Xeon @ \
+                 2.00GHz, 2 cores, AVX-512"
+            ),
+        }
+    }
+
+    /// Refuses an estimate above `max_seconds`, naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
+        crate::error::require_positive("max-seconds", max_seconds)?;
+        if self.estimated_s <= max_seconds {
+            return Ok(());
+        }
+        Err(GlareError::invalid(
+            "max-seconds",
+            max_seconds,
+            format!(
+                "a budget ≥ the estimate {} s ({} A × {} φ points, {} lights); cheaper: \
+                 fewer aspects (a coarser --aspect / aspects step), fewer rotations (a coarser \
+                 --rotation / rotations_deg step), or fewer lights (a scene with fewer \
+                 [[lights]]); cost ∝ aspects × rotations",
+                seconds(self.estimated_s),
+                self.aspects,
+                self.rotations,
+                self.lights
+            ),
+        ))
+    }
+}
+
+/// `12.3` above a second, `2.5e-3` below.
+fn seconds(s: f64) -> String {
+    if s >= 1.0 {
+        format!("{s:.1}")
+    } else {
+        format!("{s:.1e}")
+    }
+}
+
+/// Sweep points per progress report (and per rayon task).
+const CHUNK_POINTS: usize = 64;
+
+/// Computes Δ for every light over `aspects` × `rotations_deg` (rayon over the points).
 pub fn sweep(
     rig: &EllipsoidRig,
     aspects: &[f64],
     rotations_deg: &[f64],
     vertical_half_axis_mm: Option<f64>,
+) -> Result<SweepResult> {
+    sweep_tracked(rig, aspects, rotations_deg, vertical_half_axis_mm, &Silent)
+}
+
+/// [`sweep`], counting the (A, φ) points in `progress` (the total is announced first).
+pub fn sweep_tracked(
+    rig: &EllipsoidRig,
+    aspects: &[f64],
+    rotations_deg: &[f64],
+    vertical_half_axis_mm: Option<f64>,
+    progress: &dyn Progress,
 ) -> Result<SweepResult> {
     if aspects.is_empty() || rotations_deg.is_empty() {
         return Err(GlareError::invalid(
@@ -58,10 +164,11 @@ pub fn sweep(
             "at least one aspect ratio and one rotation",
         ));
     }
-    if aspects.len() * rotations_deg.len() > MAX_SWEEP_POINTS {
+    let total = aspects.len().saturating_mul(rotations_deg.len());
+    if total > MAX_SWEEP_POINTS {
         return Err(GlareError::invalid(
             "sweep",
-            aspects.len() * rotations_deg.len(),
+            total,
             format!("at most {MAX_SWEEP_POINTS} (A, φ) points"),
         ));
     }
@@ -73,16 +180,18 @@ pub fn sweep(
     if let Some(b) = &rig.backlight {
         names.push((b.name.clone(), 1));
     }
-    // rows[a][r][light]
-    let rows: Vec<Vec<Vec<Option<f64>>>> = aspects
-        .par_iter()
-        .map(|&aspect| {
-            rotations_deg
-                .iter()
-                .map(|&rotation_deg| {
+    progress.add_work(total as u64);
+    let nr = rotations_deg.len();
+    // point i is (aspects[i / nr], rotations_deg[i % nr]); each is independent, so the result
+    // does not depend on how rayon splits them
+    let chunks: Vec<Vec<Vec<Option<f64>>>> = (0..total.div_ceil(CHUNK_POINTS))
+        .into_par_iter()
+        .map(|c| {
+            let points = (c * CHUNK_POINTS..((c + 1) * CHUNK_POINTS).min(total))
+                .map(|i| {
                     let shape = EllipsoidShape {
-                        aspect,
-                        rotation_deg,
+                        aspect: aspects[i / nr],
+                        rotation_deg: rotations_deg[i % nr],
                         vertical_half_axis_mm,
                     };
                     let f = rig.forward(shape, &options)?;
@@ -91,9 +200,14 @@ pub fn sweep(
                         .map(|(n, _)| f.point(n).map(|g| g.delta_px))
                         .collect())
                 })
-                .collect::<Result<Vec<_>>>()
+                .collect::<Result<Vec<_>>>()?;
+            progress.work_done(points.len() as u64);
+            Ok(points)
         })
         .collect::<Result<Vec<_>>>()?;
+    let flat: Vec<Vec<Option<f64>>> = chunks.into_iter().flatten().collect();
+    // rows[a][r][light]
+    let rows: Vec<&[Vec<Option<f64>>]> = flat.chunks(nr).collect();
     let lights = names
         .iter()
         .enumerate()

@@ -382,3 +382,60 @@ pub fn choose(
         estimates,
     })
 }
+
+/// A drop as `glare orders --model` gives it: diameter, vacuum wavelength and media, and
+/// optionally the real relative index for GO given directly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DropQuery {
+    pub diameter_mm: f64,
+    pub wavelength_nm: f64,
+    /// Re m given directly (`--index`); else the media's at the wavelength.
+    pub index: Option<f64>,
+    pub media: crate::scene::input::MediaChoice,
+}
+
+/// [`answer`] for a drop: x = π d n_surrounding / λ, m given or the media's Re m at λ (as
+/// [`crate::study::orders::go_index`]), the media resolved once; the model line ends with where
+/// m came from.
+pub fn answer_for_drop(
+    drop: &DropQuery,
+    theta_deg: f64,
+    pmax: u32,
+    selection: Selection,
+    threshold: f64,
+) -> Result<OrdersAnswer> {
+    let wl = drop.wavelength_nm;
+    crate::error::require_positive("wavelength", wl)?;
+    let t = drop.media.temperature_c;
+    let rel = crate::scene::Media::resolve(&drop.media.medium, &drop.media.surrounding, &[t])?
+        .relative_index(t, wl)?;
+    let x = crate::units::size_parameter(drop.diameter_mm, wl, rel.n_surrounding.re)?;
+    let (m, index_model) = match drop.index {
+        // a given index needs no media (go_index returns before reading any)
+        Some(_) => drop.media.go_index(drop.index, Some(wl))?,
+        None => go_index_of(&rel)?,
+    };
+    let mut result = answer(Sphere::new(x, m)?, theta_deg, pmax, selection, threshold)?;
+    result.model = format!("{}; m from {index_model}", result.model);
+    Ok(result)
+}
+
+/// Re m of resolved media and its model line, as [`crate::study::orders::go_index`] words it.
+fn go_index_of(rel: &crate::medium::RelativeIndexValue) -> Result<(f64, String)> {
+    let m = rel.m_relative.re;
+    if m == 1.0 {
+        return Err(GlareError::invalid(
+            "m_relative",
+            m,
+            "a relative index ≠ 1: particle and surrounding have the same index",
+        ));
+    }
+    let mut model = format!("{} at {} nm (vacuum)", rel.model, rel.wavelength_nm);
+    if rel.m_relative.im != 0.0 {
+        model.push_str(&format!(
+            "; GO uses Re(m), Im(m) = {:e} ignored",
+            rel.m_relative.im
+        ));
+    }
+    Ok((m, model))
+}

@@ -35,7 +35,7 @@ pub mod report;
 
 pub use placement::{
     elevation_min_deg, recommend, recommend_with, AlignmentBox, AppearingOrder, CurrentPosition,
-    ElevationSample, LightPlacement, PlacementOptions, Recommendation,
+    ElevationSample, LightPlacement, PlacementOptions, RecommendReport, Recommendation,
 };
 pub use sensitivity::{alignment_sensitivity, OrderSensitivity};
 

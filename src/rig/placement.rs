@@ -53,6 +53,24 @@ impl Default for PlacementOptions {
 }
 
 impl PlacementOptions {
+    /// The options for `scene`: its GO orders (`study.pmax`, validated) and visibility threshold,
+    /// the alignment tolerance and the box scan's nodes per axis; the rest as [`Default`].
+    pub fn for_scene(
+        scene: &Scene,
+        alignment_tolerance_deg: f64,
+        box_points: usize,
+    ) -> Result<PlacementOptions> {
+        let mut options = PlacementOptions {
+            alignment_tolerance_deg,
+            box_points,
+            ..PlacementOptions::default()
+        };
+        options.go.pmax = crate::scene::limits::go_pmax("study.pmax", scene.study.pmax)?;
+        options.go.threshold = scene.study.visibility_threshold;
+        options.validate()?;
+        Ok(options)
+    }
+
     /// Checks every option; errors name the field.
     pub fn validate(&self) -> Result<()> {
         require_in_range(
@@ -349,15 +367,18 @@ pub struct Recommendation {
 
 /// [`recommend_with`] with the scene's orders and threshold and the default tolerance (±2°).
 pub fn recommend(scene: &Scene) -> Result<Recommendation> {
-    let options = PlacementOptions {
-        go: GoOptions {
-            pmax: scene.study.pmax.min(u32::MAX as usize) as u32,
-            threshold: scene.study.visibility_threshold,
-            ..GoOptions::default()
-        },
-        ..PlacementOptions::default()
-    };
+    let d = PlacementOptions::default();
+    let options = PlacementOptions::for_scene(scene, d.alignment_tolerance_deg, d.box_points)?;
     recommend_with(scene, &options)
+}
+
+/// A recommendation with the plots drawn of it (the JSON of `glare recommend`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RecommendReport {
+    #[serde(flatten)]
+    pub recommendation: Recommendation,
+    /// Paths of the images written.
+    pub plots: Vec<String>,
 }
 
 /// Everything a light's placement needs before pairing.

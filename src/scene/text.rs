@@ -84,6 +84,27 @@ pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<
     limits::grid(field, start, stop, step, limits::MAX_GRID_POINTS)
 }
 
+/// One number, or `start:stop:step` ([`range_inclusive`]); e.g. `1.25` or `1.0:1.4:0.05`.
+pub fn grid_or_value(field: &str, text: &str) -> Result<Vec<f64>> {
+    let allowed = "one number or start:stop:step, e.g. 1.25 or 1.0:1.4:0.05";
+    let num = |s: &str| -> Result<f64> {
+        let v: f64 = s
+            .trim()
+            .parse()
+            .map_err(|_| GlareError::invalid(field, text, allowed))?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(GlareError::invalid(field, text, allowed))
+        }
+    };
+    match text.split(':').collect::<Vec<_>>()[..] {
+        [one] => Ok(vec![num(one)?]),
+        [a, b, c] => range_inclusive(field, num(a)?, num(b)?, num(c)?),
+        _ => Err(GlareError::invalid(field, text, allowed)),
+    }
+}
+
 /// `0,1,2,3`, `0:7`, `0,2:4` → sorted distinct orders p, each ≤ `max_order`, at least one.
 pub fn orders(field: &str, text: &str, max_order: usize) -> Result<Vec<usize>> {
     let allowed = format!("orders p as a,b,c list or lo:hi range, 0 ≤ p ≤ {max_order}");
@@ -164,6 +185,25 @@ mod tests {
         for bad in ["", "190", "10:5:1", "1:2", "x", "-1", "0:180:0"] {
             let e = angles("angles", bad).unwrap_err().to_string();
             assert!(e.contains("angles"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn one_value_or_a_grid() {
+        assert_eq!(grid_or_value("aspect", " 1.25 ").unwrap(), vec![1.25]);
+        let g = grid_or_value("aspect", "1.0:1.4:0.05").unwrap();
+        assert_eq!(g.len(), 9);
+        assert!((g[8] - 1.4).abs() < 1e-12, "{g:?}");
+        assert_eq!(grid_or_value("rotation", "0 : 180 : 90").unwrap().len(), 3);
+        for bad in ["", "x", "1:2", "1:2:3:4", "nan", "inf", "1:2:x"] {
+            let e = grid_or_value("--aspect", bad).unwrap_err().to_string();
+            assert!(e.contains(&format!("--aspect = {bad}:")), "{bad}: {e}");
+            assert!(e.contains("start:stop:step"), "{bad}: {e}");
+        }
+        // the grid's own limits name the part that is wrong
+        for (bad, part) in [("0:1:0", "--aspect step"), ("2:1:0.1", "--aspect stop")] {
+            let e = grid_or_value("--aspect", bad).unwrap_err().to_string();
+            assert!(e.contains(part), "{bad}: {e}");
         }
     }
 

@@ -1,10 +1,9 @@
 //! `glare ellipsoid forward`: glare points, contour and Δ of one drop shape.
 
 use super::{emit, rig_of, RigArgs};
-use crate::cli::common::Timer;
 use anyhow::Result;
 use clap::Args;
-use glare::ellipsoid::{self as el, EllipsoidShape};
+use glare::ellipsoid::{self as el, EllipsoidShape, Timed};
 
 #[derive(Args, Debug)]
 pub struct ForwardArgs {
@@ -21,7 +20,7 @@ pub struct ForwardArgs {
     pub rig: RigArgs,
 }
 
-pub fn forward(args: ForwardArgs, timer: Timer) -> Result<()> {
+pub fn forward(args: ForwardArgs) -> Result<()> {
     let rig = rig_of(&args.rig)?;
     let shape = EllipsoidShape {
         aspect: args.aspect,
@@ -32,10 +31,11 @@ pub fn forward(args: ForwardArgs, timer: Timer) -> Result<()> {
         contour_points: args.contour_points,
         ..Default::default()
     };
-    let f = rig.forward(shape, &options)?;
+    let timed = Timed::run(|| rig.forward(shape, &options))?;
     if args.rig.json {
-        return emit(&f, &timer);
+        return emit(&timed);
     }
+    let f = &timed.result;
     let e = &f.ellipsoid;
     println!(
         "ellipsoid A = {}, φ = {}°, f3 = {:.4} mm; contour axis u = {:.4} px, {:.2} × {:.2} px",

@@ -1,11 +1,10 @@
 //! `glare ellipsoid inverse`: (A, φ) from measured Δ of the red and green p = 0 glare points.
 
 use super::{emit, rig_of, RigArgs};
-use crate::cli::common::Timer;
 use anyhow::bail;
 use anyhow::Result;
 use clap::Args;
-use glare::ellipsoid::{self as el, Measurement};
+use glare::ellipsoid::{self as el, Measurement, Timed};
 use glare::GlareError;
 
 #[derive(Args, Debug)]
@@ -31,7 +30,7 @@ pub struct InverseArgs {
     pub rig: RigArgs,
 }
 
-pub fn inverse(args: InverseArgs, timer: Timer) -> Result<()> {
+pub fn inverse(args: InverseArgs) -> Result<()> {
     let rig = rig_of(&args.rig)?;
     let mut measurements = Vec::new();
     for (light, delta, height, flag) in [
@@ -63,10 +62,11 @@ pub fn inverse(args: InverseArgs, timer: Timer) -> Result<()> {
         vertical_half_axis_mm: args.rig.vertical_half_axis_mm,
         fit_tolerance_px: None,
     };
-    let result = el::inverse(&rig, &measurements, options)?;
+    let timed = Timed::run(|| el::inverse(&rig, &measurements, options))?;
     if args.rig.json {
-        return emit(&result, &timer);
+        return emit(&timed);
     }
+    let result = &timed.result;
     println!("{}", result.statement);
     for s in &result.solutions {
         println!(

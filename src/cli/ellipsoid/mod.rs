@@ -6,11 +6,11 @@ mod inverse;
 mod study;
 mod sweep;
 
-use super::common::{print_json, Timer};
+use super::common::print_json;
 use super::run::load_scene;
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use glare::ellipsoid::{self as el, EllipsoidRig};
+use glare::ellipsoid::{self as el, EllipsoidRig, SweepEstimate};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -45,12 +45,11 @@ pub struct RigArgs {
 }
 
 pub fn run(args: EllipsoidArgs) -> Result<()> {
-    let timer = Timer::start();
     match args.command {
-        EllipsoidCommand::Forward(a) => forward::forward(a, timer),
-        EllipsoidCommand::Inverse(a) => inverse::inverse(a, timer),
-        EllipsoidCommand::Sweep(a) => sweep::sweep(a, timer),
-        EllipsoidCommand::Study(a) => study::study(a, timer),
+        EllipsoidCommand::Forward(a) => forward::forward(a),
+        EllipsoidCommand::Inverse(a) => inverse::inverse(a),
+        EllipsoidCommand::Sweep(a) => sweep::sweep(a),
+        EllipsoidCommand::Study(a) => study::study(a),
     }
 }
 
@@ -62,8 +61,39 @@ pub(super) fn rig_of(args: &RigArgs) -> Result<EllipsoidRig> {
     Ok(EllipsoidRig::from_scene(&scene)?)
 }
 
-pub(super) fn emit(value: impl serde::Serialize, timer: &Timer) -> Result<()> {
-    let mut v = serde_json::to_value(value)?;
-    v["elapsed_s"] = serde_json::json!(timer.elapsed_s());
-    print_json(&v)
+/// The estimate and budget of a long subcommand (sweep, study).
+#[derive(Args, Debug)]
+pub struct BudgetArgs {
+    /// Refuse to start when the estimate is above S seconds (the message names cheaper choices).
+    #[arg(long, value_name = "S")]
+    pub max_seconds: Option<f64>,
+    /// No estimate line and no progress bar on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl BudgetArgs {
+    /// Refuses an estimate above `--max-seconds`; else a bar counting (A, φ) points.
+    pub fn start(
+        &self,
+        estimate: &SweepEstimate,
+    ) -> Result<(
+        indicatif::ProgressBar,
+        glare::progress::Tracker<impl Fn(u64, u64) + Sync>,
+    )> {
+        if let Some(budget) = self.max_seconds {
+            estimate.check_budget(budget)?;
+        }
+        let unit = "(A, φ) points";
+        Ok(super::progress::start(
+            self.quiet,
+            estimate.estimated_s,
+            unit,
+        ))
+    }
+}
+
+/// Prints a typed result as JSON (keys sorted, as before).
+pub(super) fn emit(value: impl serde::Serialize) -> Result<()> {
+    print_json(&glare::report::json_value(&value, "ellipsoid result")?)
 }

@@ -1,14 +1,12 @@
 //! `glare ellipsoid sweep`: Δ against φ, one curve per A, per light (paper Figs. 15 and 17).
 
-use super::{emit, rig_of, RigArgs};
-use crate::cli::common::Timer;
-use crate::cli::common::{range_inclusive, write_atomic};
-use anyhow::bail;
+use super::{emit, rig_of, BudgetArgs, RigArgs};
+use crate::cli::common::write_atomic;
 use anyhow::Result;
 use clap::Args;
-use glare::ellipsoid as el;
+use glare::ellipsoid::{self as el, SweepEstimate, Timed};
 use glare::plot::{self, format_from_path};
-use glare::GlareError;
+use glare::scene::text::grid_or_value;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -32,44 +30,34 @@ pub struct SweepArgs {
     #[arg(long, value_delimiter = ',')]
     pub lights: Vec<String>,
     #[command(flatten)]
+    pub budget: BudgetArgs,
+    #[command(flatten)]
     pub rig: RigArgs,
 }
 
-pub(super) fn grid(field: &str, text: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = text.split(':').map(str::trim).collect();
-    let num = |s: &str| -> Result<f64> {
-        s.parse::<f64>()
-            .map_err(|_| GlareError::invalid(field, text, "start:stop:step or one number").into())
-    };
-    match parts.as_slice() {
-        [one] => Ok(vec![num(one)?]),
-        [a, b, c] => range_inclusive(field, num(a)?, num(b)?, num(c)?),
-        _ => bail!(GlareError::invalid(
-            field,
-            text,
-            "start:stop:step or one number"
-        )),
-    }
-}
-
-pub fn sweep(args: SweepArgs, timer: Timer) -> Result<()> {
+pub fn sweep(args: SweepArgs) -> Result<()> {
     let rig = rig_of(&args.rig)?;
-    let aspects = grid("--aspect", &args.aspect)?;
-    let rotations = grid("--rotation", &args.rotation)?;
-    let result = el::sweep(&rig, &aspects, &rotations, args.rig.vertical_half_axis_mm)?;
+    let aspects = grid_or_value("--aspect", &args.aspect)?;
+    let rotations = grid_or_value("--rotation", &args.rotation)?;
+    let estimate = SweepEstimate::new(&rig, aspects.len(), rotations.len(), 0);
+    let (bar, tracker) = args.budget.start(&estimate)?;
+    let f3 = args.rig.vertical_half_axis_mm;
+    let timed = Timed::run(|| el::sweep_tracked(&rig, &aspects, &rotations, f3, &tracker))?;
+    bar.finish_and_clear();
+    let result = &timed.result;
     if let Some(path) = &args.plot {
         let format = format_from_path(path)?;
-        let figures = el::sweep_figures(&result, args.normalised, &args.lights)?;
+        let figures = el::sweep_figures(result, args.normalised, &args.lights)?;
         let size = (1400, 520 * figures.len() as u32);
         write_atomic(path, &plot::render_grid(&figures, 1, size, format)?)?;
     }
     if let Some(path) = &args.data {
-        let mut bytes = serde_json::to_vec_pretty(&result)?;
+        let mut bytes = serde_json::to_vec_pretty(result)?;
         bytes.push(b'\n');
         write_atomic(path, &bytes)?;
     }
     if args.rig.json {
-        return emit(&result, &timer);
+        return emit(&timed);
     }
     for light in &result.lights {
         println!(
