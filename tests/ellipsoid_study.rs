@@ -111,12 +111,12 @@ fn load_resolves_the_scene_next_to_the_study_file() {
     assert!(e.contains("absent.toml") && e.contains("study file"), "{e}");
 }
 
+/// Every (done, total) a tracker reported.
+type Calls = &'static Mutex<Vec<(u64, u64)>>;
+
 /// A tracker recording every (done, total) it reports.
-fn recorder() -> (
-    Tracker<impl Fn(u64, u64) + Sync>,
-    &'static Mutex<Vec<(u64, u64)>>,
-) {
-    let calls: &'static Mutex<Vec<(u64, u64)>> = Box::leak(Box::new(Mutex::new(Vec::new())));
+fn recorder() -> (Tracker<impl Fn(u64, u64) + Sync>, Calls) {
+    let calls: Calls = Box::leak(Box::new(Mutex::new(Vec::new())));
     (
         Tracker::new(move |d, n| calls.lock().unwrap().push((d, n))),
         calls,

@@ -3,7 +3,6 @@
 
 use anyhow::Result;
 use clap::Args;
-use glare::medium::RelativeIndexValue;
 use glare::scene::input::{self, MediaChoice, SphereSpec};
 use std::io::Write;
 use std::path::Path;
@@ -59,11 +58,6 @@ impl MediumArgs {
     pub fn go_index(&self, index: Option<f64>, wavelength: Option<f64>) -> Result<(f64, String)> {
         Ok(self.media().go_index(index, wavelength)?)
     }
-
-    /// The relative index at the vacuum wavelength `wavelength_nm`.
-    pub fn relative_index(&self, wavelength_nm: f64) -> Result<RelativeIndexValue> {
-        Ok(self.media().relative_index(wavelength_nm)?)
-    }
 }
 
 /// The sphere: `--x/--m`, or `--diameter-mm/--wavelength` with the medium options (shared by
@@ -99,13 +93,6 @@ impl SphereArgs {
         };
         Ok(spec.resolve()?)
     }
-}
-
-/// start, start+step, … up to stop ([`glare::scene::text::range_inclusive`]).
-pub fn range_inclusive(field: &str, start: f64, stop: f64, step: f64) -> Result<Vec<f64>> {
-    Ok(glare::scene::text::range_inclusive(
-        field, start, stop, step,
-    )?)
 }
 
 /// Prints one JSON object on stdout. Refuses NaN/∞ anywhere in a typed value

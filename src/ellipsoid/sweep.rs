@@ -41,16 +41,19 @@ pub struct SweepResult {
 /// At most this many forward solutions per sweep.
 pub const MAX_SWEEP_POINTS: usize = 2_000_000;
 
-/// CPU seconds of one lean sweep point (8-point contour, no uniqueness check) before its glare
-/// points: the contour and the backlight's p = 1 transmission (counted even without a
-/// backlight, an upper bound). Measured with `glare ellipsoid sweep` over 801 A × 181 φ (the
-/// paper's section 4.2 rig, release build, user time over points) on an Intel Xeon @ 2.00GHz,
-/// 2 cores, AVX-512: 8.1 µs with one lateral light, 9.5 µs with two.
-pub const SWEEP_POINT_BASE_S: f64 = 6.7e-6;
+/// CPU seconds of one lean sweep point (8-point contour, no uniqueness check) before its lateral
+/// lights: the contour and the backlight's p = 1 transmission (counted even without a
+/// backlight, an upper bound). Measured with `glare ellipsoid sweep --aspect 1:1.4:0.0005`
+/// (801 A × 181 φ, the section 4.2 rig, release build) as user time over points on an Intel
+/// Xeon @ 2.00GHz, 2 cores, AVX-512: 8.0 µs with one lateral light, 9.2 µs with two (three
+/// runs each, ±2 %). Wall time on the 2 threads was 1.5–2.0 s for the 145 k points at a load
+/// average of 4 (other jobs), 0.67 s by this estimate.
+pub const SWEEP_POINT_BASE_S: f64 = 6.8e-6;
 /// CPU seconds of one lateral light's p = 0 reflection at one sweep point (same measurement).
-pub const SWEEP_POINT_LIGHT_S: f64 = 1.4e-6;
-/// CPU seconds of one forward solution with the uniqueness check and a 120-point contour (the
-/// study's views; criterion `ellipsoid/forward (uniqueness checked, …)` on the same CPU: 62 µs).
+pub const SWEEP_POINT_LIGHT_S: f64 = 1.2e-6;
+/// CPU seconds of one forward solution with the uniqueness check (the study's views, 120-point
+/// contour): criterion `ellipsoid/forward (uniqueness checked, 360-point contour)` on the same
+/// CPU, 62 µs, an upper bound.
 pub const CHECKED_FORWARD_S: f64 = 6.2e-5;
 
 /// What a sweep or study will compute and its estimated wall time, before running it.

@@ -73,25 +73,17 @@ pub struct BudgetArgs {
 }
 
 impl BudgetArgs {
-    /// Refuses an estimate above `--max-seconds`; else a bar counting (A, φ) points.
-    pub fn start(
-        &self,
-        estimate: &SweepEstimate,
-    ) -> Result<(
-        indicatif::ProgressBar,
-        glare::progress::Tracker<impl Fn(u64, u64) + Sync>,
-    )> {
-        if let Some(budget) = self.max_seconds {
-            estimate.check_budget(budget)?;
+    /// Refuses an estimate above `--max-seconds`.
+    pub fn check(&self, estimate: &SweepEstimate) -> Result<()> {
+        match self.max_seconds {
+            Some(budget) => Ok(estimate.check_budget(budget)?),
+            None => Ok(()),
         }
-        let unit = "(A, φ) points";
-        Ok(super::progress::start(
-            self.quiet,
-            estimate.estimated_s,
-            unit,
-        ))
     }
 }
+
+/// The unit the progress bar counts.
+pub(super) const UNIT: &str = "(A, φ) points";
 
 /// Prints a typed result as JSON (keys sorted, as before).
 pub(super) fn emit(value: impl serde::Serialize) -> Result<()> {

@@ -1,6 +1,7 @@
 //! `glare ellipsoid study FILE --out DIR`: paper Figs. 13–17 from a study file.
 
-use super::{emit, BudgetArgs};
+use super::{emit, BudgetArgs, UNIT};
+use crate::cli::progress;
 use anyhow::Result;
 use clap::Args;
 use glare::ellipsoid::{self as el, EllipsoidStudy};
@@ -26,7 +27,9 @@ pub struct StudyArgs {
 
 pub fn study(args: StudyArgs) -> Result<()> {
     let loaded = EllipsoidStudy::load(&args.file)?;
-    let (bar, tracker) = args.budget.start(&loaded.estimate()?)?;
+    let estimate = loaded.estimate()?;
+    args.budget.check(&estimate)?;
+    let (bar, tracker) = progress::start(args.budget.quiet, estimate.estimated_s, UNIT);
     let result = loaded.run(&tracker)?;
     bar.finish_and_clear();
     let format = if args.svg {

@@ -1,7 +1,8 @@
 //! `glare ellipsoid sweep`: Δ against φ, one curve per A, per light (paper Figs. 15 and 17).
 
-use super::{emit, rig_of, BudgetArgs, RigArgs};
+use super::{emit, rig_of, BudgetArgs, RigArgs, UNIT};
 use crate::cli::common::write_atomic;
+use crate::cli::progress;
 use anyhow::Result;
 use clap::Args;
 use glare::ellipsoid::{self as el, SweepEstimate, Timed};
@@ -40,7 +41,8 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let aspects = grid_or_value("--aspect", &args.aspect)?;
     let rotations = grid_or_value("--rotation", &args.rotation)?;
     let estimate = SweepEstimate::new(&rig, aspects.len(), rotations.len(), 0);
-    let (bar, tracker) = args.budget.start(&estimate)?;
+    args.budget.check(&estimate)?;
+    let (bar, tracker) = progress::start(args.budget.quiet, estimate.estimated_s, UNIT);
     let f3 = args.rig.vertical_half_axis_mm;
     let timed = Timed::run(|| el::sweep_tracked(&rig, &aspects, &rotations, f3, &tracker))?;
     bar.finish_and_clear();
