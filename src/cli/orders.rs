@@ -48,10 +48,10 @@ pub struct OrdersArgs {
     #[arg(long)]
     pub wave: bool,
     /// Droplet diameter in mm for --wave.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = glare::scene::paper::DIAMETER_MM)]
     pub diameter_mm: f64,
     /// Lens half-aperture angle b/l in degrees for --wave.
-    #[arg(long, default_value_t = 3.6)]
+    #[arg(long, default_value_t = glare::scene::paper::HALF_APERTURE_DEG)]
     pub half_aperture_deg: f64,
     /// Elevation and side of the light (with --theta, its azimuth).
     #[command(flatten)]
@@ -70,6 +70,9 @@ pub struct OrdersArgs {
     /// Relative error tolerance for --model auto.
     #[arg(long, default_value_t = 1e-2)]
     pub tolerance: f64,
+    /// --max-seconds and --quiet for the wave answer (--wave).
+    #[command(flatten)]
+    pub cost: common::CostArgs,
 }
 
 pub fn run(args: OrdersArgs) -> Result<()> {
@@ -120,7 +123,8 @@ fn over_range(
              --contact-angle or --plot-uv (give one light with --theta)"
         ));
     }
-    let (start, stop, step, thetas) = limits::angle_range("theta-range", range, 0.25, 200_000)?;
+    let (start, stop, step, thetas) =
+        limits::angle_range("theta-range", range, 0.25, limits::MAX_MAP_POINTS)?;
     let result = OrdersOverRange::compute(m, &thetas, options)?;
     let plot = args.plot.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot {

@@ -3,7 +3,7 @@
 //! table, the dispersion across each LED band, a placement recommendation, the images and plots.
 
 use crate::cli::common;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::scene::Scene;
 use std::path::PathBuf;
@@ -21,42 +21,30 @@ pub struct RunArgs {
     /// Print report.json on stdout instead of the summary.
     #[arg(long)]
     pub json: bool,
-    /// Refuse (exit 2) a plan estimated above this many seconds, naming cheaper choices.
-    #[arg(long)]
-    pub max_seconds: Option<f64>,
-    /// No estimate and no progress bar on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: common::CostArgs,
 }
 
-/// The scene of a file, or the paper rig.
+/// The scene of a file, or the paper rig ([`Scene::load`]; kept for the callers that take a
+/// `&PathBuf`).
 pub fn load_scene(path: Option<&PathBuf>) -> Result<Scene> {
-    Ok(match path {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading scene file {}", path.display()))?;
-            Scene::from_toml(&text, &path.display().to_string())?
-        }
-        None => Scene::paper_rig(),
-    })
+    Ok(Scene::load(path.map(|p| p.as_path()))?)
 }
 
 pub fn run(args: RunArgs) -> Result<()> {
     let started = std::time::Instant::now();
-    let scene = load_scene(args.scene.as_ref())?;
+    let scene = Scene::load(args.scene.as_deref())?;
     if args.print_scene {
         print!("{}", scene.to_toml());
         return Ok(());
     }
     let plan = glare::study::plan::plan_scene(&scene)?;
-    if let Some(budget) = args.max_seconds {
+    if let Some(budget) = args.cost.max_seconds {
         plan.check_budget(budget)?;
     }
-    if !args.quiet {
-        common::announce_estimate(plan.estimated_total_s);
-    }
+    super::progress::announce(args.cost.quiet, plan.estimated_total_s);
     // the bar counts the wave images' amplitude evaluations (GO and placement are not counted)
-    let bar = super::progress::bar(args.quiet, "image angles");
+    let bar = super::progress::bar(args.cost.quiet, "image angles");
     let tracker = super::progress::tracker(&bar);
     let mut result = plan.compute_tracked(&tracker)?;
     bar.finish_and_clear();
