@@ -143,20 +143,10 @@ impl EllipsoidStudy {
     /// Reads and checks the study file at `path` and loads the scene it names (relative to the
     /// file's directory), or the built-in rig of section 4.2 ([`super::paper_encoding_scene`]).
     pub fn load(path: &Path) -> Result<LoadedStudy> {
-        let read = |p: &Path, what: &str| {
-            std::fs::read_to_string(p).map_err(|e| GlareError::Io {
-                path: p.display().to_string(),
-                message: format!("reading the {what}: {e}"),
-            })
-        };
-        let study =
-            EllipsoidStudy::from_toml_str(&read(path, "study file")?, &path.display().to_string())?;
+        let text = crate::scene::read_text(path, "study file")?;
+        let study = EllipsoidStudy::from_toml_str(&text, &path.display().to_string())?;
         let scene = match &study.scene {
-            Some(name) => {
-                let scene_path = path.parent().unwrap_or(Path::new(".")).join(name);
-                let text = read(&scene_path, "scene file")?;
-                Scene::from_toml(&text, &scene_path.display().to_string())?
-            }
+            Some(name) => Scene::load(Some(&path.parent().unwrap_or(Path::new(".")).join(name)))?,
             None => super::paper_encoding_scene(),
         };
         let rig = EllipsoidRig::from_scene(&scene)?;

@@ -5,6 +5,7 @@ use super::rig::{EllipsoidRig, ForwardOptions};
 use crate::error::{GlareError, Result};
 use crate::plot::{palette, Figure, Series};
 use crate::progress::{Progress, Silent};
+use crate::study::cost::CostEstimate;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -103,35 +104,26 @@ impl SweepEstimate {
         }
     }
 
+    /// The estimate as every command's budget check takes it, with the cheaper choices.
+    pub fn cost(&self) -> CostEstimate {
+        CostEstimate {
+            estimated_s: self.estimated_s,
+            basis: format!(
+                "{} A × {} φ points, {} lights, {} checked views over {} threads; cost ∝ \
+                 aspects × rotations",
+                self.aspects, self.rotations, self.lights, self.checked_forwards, self.threads
+            ),
+            cheaper: vec![
+                "fewer aspects (a coarser --aspect / aspects step)".into(),
+                "fewer rotations (a coarser --rotation / rotations_deg step)".into(),
+                "fewer lights (a scene with fewer [[lights]])".into(),
+            ],
+        }
+    }
+
     /// Refuses an estimate above `max_seconds`, naming the cheaper choices.
     pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
-        crate::error::require_positive("max-seconds", max_seconds)?;
-        if self.estimated_s <= max_seconds {
-            return Ok(());
-        }
-        Err(GlareError::invalid(
-            "max-seconds",
-            max_seconds,
-            format!(
-                "a budget ≥ the estimate {} s ({} A × {} φ points, {} lights); cheaper: \
-                 fewer aspects (a coarser --aspect / aspects step), fewer rotations (a coarser \
-                 --rotation / rotations_deg step), or fewer lights (a scene with fewer \
-                 [[lights]]); cost ∝ aspects × rotations",
-                seconds(self.estimated_s),
-                self.aspects,
-                self.rotations,
-                self.lights
-            ),
-        ))
-    }
-}
-
-/// `12.3` above a second, `2.5e-3` below.
-fn seconds(s: f64) -> String {
-    if s >= 1.0 {
-        format!("{s:.1}")
-    } else {
-        format!("{s:.1e}")
+        self.cost().check_budget(max_seconds)
     }
 }
 

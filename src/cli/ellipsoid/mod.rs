@@ -7,10 +7,9 @@ mod study;
 mod sweep;
 
 use super::common::print_json;
-use super::run::load_scene;
 use anyhow::Result;
 use clap::{Args, Subcommand};
-use glare::ellipsoid::{self as el, EllipsoidRig, SweepEstimate};
+use glare::ellipsoid::{self as el, EllipsoidRig};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -55,31 +54,10 @@ pub fn run(args: EllipsoidArgs) -> Result<()> {
 
 pub(super) fn rig_of(args: &RigArgs) -> Result<EllipsoidRig> {
     let scene = match &args.scene {
-        Some(_) => load_scene(args.scene.as_ref())?,
+        Some(path) => glare::scene::Scene::load(Some(path))?,
         None => el::paper_encoding_scene(),
     };
     Ok(EllipsoidRig::from_scene(&scene)?)
-}
-
-/// The estimate and budget of a long subcommand (sweep, study).
-#[derive(Args, Debug)]
-pub struct BudgetArgs {
-    /// Refuse to start when the estimate is above S seconds (the message names cheaper choices).
-    #[arg(long, value_name = "S")]
-    pub max_seconds: Option<f64>,
-    /// No estimate line and no progress bar on stderr.
-    #[arg(long)]
-    pub quiet: bool,
-}
-
-impl BudgetArgs {
-    /// Refuses an estimate above `--max-seconds`.
-    pub fn check(&self, estimate: &SweepEstimate) -> Result<()> {
-        match self.max_seconds {
-            Some(budget) => Ok(estimate.check_budget(budget)?),
-            None => Ok(()),
-        }
-    }
 }
 
 /// The unit the progress bar counts.

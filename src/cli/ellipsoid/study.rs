@@ -1,6 +1,7 @@
 //! `glare ellipsoid study FILE --out DIR`: paper Figs. 13–17 from a study file.
 
-use super::{emit, BudgetArgs, UNIT};
+use super::{emit, UNIT};
+use crate::cli::common::CostArgs;
 use crate::cli::progress;
 use anyhow::Result;
 use clap::Args;
@@ -22,14 +23,14 @@ pub struct StudyArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub budget: BudgetArgs,
+    pub cost: CostArgs,
 }
 
 pub fn study(args: StudyArgs) -> Result<()> {
     let loaded = EllipsoidStudy::load(&args.file)?;
     let estimate = loaded.estimate()?;
-    args.budget.check(&estimate)?;
-    let (bar, tracker) = progress::start(args.budget.quiet, estimate.estimated_s, UNIT);
+    let estimated_s = estimate.cost().checked(args.cost.max_seconds)?;
+    let (bar, tracker) = progress::start(args.cost.quiet, estimated_s, UNIT);
     let result = loaded.run(&tracker)?;
     bar.finish_and_clear();
     let format = if args.svg {

@@ -1,7 +1,7 @@
 //! `glare ellipsoid sweep`: Δ against φ, one curve per A, per light (paper Figs. 15 and 17).
 
-use super::{emit, rig_of, BudgetArgs, RigArgs, UNIT};
-use crate::cli::common::write_atomic;
+use super::{emit, rig_of, RigArgs, UNIT};
+use crate::cli::common::{write_atomic, CostArgs};
 use crate::cli::progress;
 use anyhow::Result;
 use clap::Args;
@@ -31,7 +31,7 @@ pub struct SweepArgs {
     #[arg(long, value_delimiter = ',')]
     pub lights: Vec<String>,
     #[command(flatten)]
-    pub budget: BudgetArgs,
+    pub cost: CostArgs,
     #[command(flatten)]
     pub rig: RigArgs,
 }
@@ -41,8 +41,8 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     let aspects = grid_or_value("--aspect", &args.aspect)?;
     let rotations = grid_or_value("--rotation", &args.rotation)?;
     let estimate = SweepEstimate::new(&rig, aspects.len(), rotations.len(), 0);
-    args.budget.check(&estimate)?;
-    let (bar, tracker) = progress::start(args.budget.quiet, estimate.estimated_s, UNIT);
+    let estimated_s = estimate.cost().checked(args.cost.max_seconds)?;
+    let (bar, tracker) = progress::start(args.cost.quiet, estimated_s, UNIT);
     let f3 = args.rig.vertical_half_axis_mm;
     let timed = Timed::run(|| el::sweep_tracked(&rig, &aspects, &rotations, f3, &tracker))?;
     bar.finish_and_clear();
