@@ -149,4 +149,17 @@ fn bad_input_names_the_field() {
         !out.status.success() && err.contains("--format") && err.contains("bmp"),
         "{err}"
     );
+    // a budget below the estimate refuses before any frame is written, naming the cheaper choice
+    let out = glare()
+        .args(["render", "--frames", "3", "--max-seconds", "0.01", "--out"])
+        .arg(dir.path().join("budget"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("max-seconds") && err.contains("fewer --frames"),
+        "{err}"
+    );
+    assert!(!dir.path().join("budget").exists());
 }

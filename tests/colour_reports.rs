@@ -225,8 +225,26 @@ fn estimates_scale_with_frames_and_pixels() {
     let tmp = tempfile::tempdir().unwrap();
     write_frames(tmp.path(), 3, None);
     let rec = Recording::open(tmp.path()).unwrap();
-    let expected = FrameWork::Measure.estimate_s(3, 96 * 64);
-    assert_eq!(rec.estimate_s(FrameWork::Measure), expected);
+    let e = rec.estimate(FrameWork::Measure);
+    assert_eq!(e, FrameWork::Measure.estimate(3, 96 * 64));
+    assert_eq!(e.estimated_s, FrameWork::Measure.estimate_s(3, 96 * 64));
+    let both = FrameWork::Statistics.estimate_all([&rec, &rec]);
+    assert_eq!((both.frames, both.pixels), (6, 96 * 64));
+    let single = rec.estimate(FrameWork::Statistics).estimated_s;
+    assert!((both.estimated_s - 2.0 * single).abs() < 1e-15);
+    // the budget: none, above, below (naming the estimate and the cheaper choice), invalid
+    assert!(e.check_budget(None).is_ok());
+    assert!(e.check_budget(Some(2.0 * e.estimated_s)).is_ok());
+    let err = e
+        .check_budget(Some(0.5 * e.estimated_s))
+        .unwrap_err()
+        .to_string();
+    let shown = format!("estimate {:.1} s (3 frames of 0.01 Mpixel", e.estimated_s);
+    assert!(err.contains("max-seconds") && err.contains(&shown), "{err}");
+    assert!(err.contains("cheaper: fewer frames in --input"), "{err}");
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert!(e.check_budget(Some(bad)).is_err());
+    }
 }
 
 #[test]
@@ -241,10 +259,7 @@ fn render_job_summary_and_measurements_json_are_typed_library_results() {
     };
     let settings = RenderSettings::default();
     let job = RenderJob::new(&scene, &settings, Schedule::parse(2, &text).unwrap()).unwrap();
-    assert_eq!(
-        job.estimated_s(),
-        FrameWork::Render.estimate_s(2, 192 * 192)
-    );
+    assert_eq!(job.estimate(), FrameWork::Render.estimate(2, 192 * 192));
     let t = tracker();
     let summary = job.run(&frames, Default::default(), false, &t).unwrap();
     assert_eq!(t.counts(), (2, 2));
@@ -253,6 +268,7 @@ fn render_job_summary_and_measurements_json_are_typed_library_results() {
         (2, 0, 2)
     );
     assert_eq!(summary.lights, job.renderer.light_names());
+    assert_eq!(summary.estimated_s, job.estimate().estimated_s);
     assert_eq!(
         summary.transfer_matrix,
         job.renderer.transfer_matrix().record()

@@ -1,8 +1,7 @@
 //! `glare calibrate`: the transfer matrix from calibration recordings, one per light with only
 //! that light on (ISC, paper section 2.3).
 
-use super::correction_args::LevelArgs;
-use super::progress;
+use super::correction_args::{FrameCostArgs, LevelArgs};
 use crate::cli::common::Timer;
 use crate::cli::crosstalk::{check_condition, report_matrix};
 use anyhow::{bail, Result};
@@ -35,9 +34,8 @@ pub struct CalibrateArgs {
     /// Make a condition number above this an error (default: a warning above 1e3).
     #[arg(long)]
     pub max_condition: Option<f64>,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: FrameCostArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -61,10 +59,8 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         dark: args.levels.dark.clone(),
         channels: args.channels.clone(),
     };
-    let estimate = sets
-        .iter()
-        .map(|(_, r)| r.estimate_s(FrameWork::Statistics));
-    let (bar, tracker) = progress::start(args.quiet, estimate.sum(), "frames");
+    let estimate = FrameWork::Statistics.estimate_all(sets.iter().map(|(_, r)| r));
+    let (bar, tracker) = args.cost.start(&estimate)?;
     let cal = imaging::calibrate_with_progress(&sets, &options, &tracker)?;
     bar.finish_and_clear();
     check_condition(&cal.matrix, args.max_condition)?;

@@ -1,8 +1,7 @@
 //! `glare correct`: separates recorded RGB frames into one image per light with the matrix
 //! file of `glare crosstalk` or `glare calibrate` (paper Eq. 13), plus a clipping mask per frame.
 
-use super::correction_args::CorrectionArgs;
-use super::progress;
+use super::correction_args::{CorrectionArgs, FrameCostArgs};
 use crate::cli::common::Timer;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -35,9 +34,8 @@ pub struct CorrectArgs {
     /// Skip frames whose outputs all exist (same matrix and options required).
     #[arg(long)]
     pub resume: bool,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: FrameCostArgs,
     /// Print the full report (every frame) as JSON.
     #[arg(long)]
     pub json: bool,
@@ -57,8 +55,7 @@ pub fn run(args: CorrectArgs) -> Result<()> {
         format,
         resume: args.resume,
     };
-    let estimate = recording.estimate_s(FrameWork::Correct);
-    let (bar, tracker) = progress::start(args.quiet, estimate, "frames");
+    let (bar, tracker) = args.cost.start(&recording.estimate(FrameWork::Correct))?;
     let matrix_json = corrector.matrix().to_json();
     let report =
         imaging::correct_recording(&recording, &corrector, &matrix_json, &options, &tracker)?;

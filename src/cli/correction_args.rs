@@ -1,9 +1,12 @@
-//! The correction arguments shared by `glare correct`, `crosstalk-metric` (matrix file and
-//! levels) and `calibrate` (levels only).
+//! The arguments shared by the frame-by-frame commands: the correction (`glare correct`,
+//! `crosstalk-metric`: matrix file and levels; `calibrate`: levels only) and the budget and
+//! progress (those three, `render` and `measure`).
 
 use anyhow::Result;
 use clap::Args;
-use glare::imaging::{CorrectionOptions, Corrector};
+use glare::imaging::{CorrectionOptions, Corrector, FrameEstimate};
+use glare::progress::Progress;
+use indicatif::ProgressBar;
 use std::path::PathBuf;
 
 /// Saturation and dark levels of the recorded frames.
@@ -36,5 +39,29 @@ impl CorrectionArgs {
             saturation: self.levels.saturation,
         };
         Ok(Corrector::from_matrix_file(&self.matrix, &options)?)
+    }
+}
+
+/// Budget and progress of the frame-by-frame commands (render, measure, correct, calibrate,
+/// crosstalk-metric).
+#[derive(Args, Debug, Clone)]
+pub struct FrameCostArgs {
+    /// Refuse to start when the estimate is above this many seconds.
+    #[arg(long)]
+    pub max_seconds: Option<f64>,
+    /// No progress bar or estimate on stderr.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+impl FrameCostArgs {
+    /// Checks the budget, prints a long estimate, and returns the bar and its tracker.
+    pub fn start(&self, estimate: &FrameEstimate) -> Result<(ProgressBar, impl Progress)> {
+        estimate.check_budget(self.max_seconds)?;
+        Ok(super::progress::start(
+            self.quiet,
+            estimate.estimated_s,
+            "frames",
+        ))
     }
 }

@@ -1,8 +1,7 @@
 //! `glare crosstalk-metric`: on a recording with one light on, the mean of every channel before
 //! and of every light after correction, per frame, with clipped frames flagged (paper Fig. 6).
 
-use super::correction_args::CorrectionArgs;
-use super::progress;
+use super::correction_args::{CorrectionArgs, FrameCostArgs};
 use crate::cli::common::{self, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
@@ -26,9 +25,8 @@ pub struct CrosstalkMetricArgs {
     /// Write the per-frame table as CSV.
     #[arg(long)]
     pub csv: Option<PathBuf>,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: FrameCostArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -38,8 +36,9 @@ pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
     let timer = Timer::start();
     let corrector = args.correction.corrector()?;
     let recording = Recording::open(&args.input)?;
-    let estimate = recording.estimate_s(FrameWork::Statistics);
-    let (bar, tracker) = progress::start(args.quiet, estimate, "frames");
+    let (bar, tracker) = args
+        .cost
+        .start(&recording.estimate(FrameWork::Statistics))?;
     let metric = imaging::crosstalk_metric_with_progress(
         &recording,
         corrector.matrix(),

@@ -1,7 +1,7 @@
 //! `glare measure`: the paper's evaluation of real or rendered recordings. Parses, calls
 //! `glare::measure`, presents.
 
-use super::progress;
+use super::correction_args::FrameCostArgs;
 use crate::cli::common;
 use crate::cli::render::load_scene;
 use anyhow::Result;
@@ -36,9 +36,8 @@ pub struct MeasureArgs {
     /// Also write overlays/<name>.png: the frame and each corrected image with contour and points.
     #[arg(long)]
     pub overlay: bool,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: FrameCostArgs,
     /// Print the measurements as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -48,8 +47,7 @@ pub fn run(args: MeasureArgs) -> Result<()> {
     let scene = load_scene(args.scene.as_deref())?;
     let setup = MeasureSetup::for_scene(&scene, args.matrix.as_deref(), args.saturation)?;
     let recording = Recording::open(&args.input)?;
-    let estimate = recording.estimate_s(FrameWork::Measure);
-    let (bar, tracker) = progress::start(args.quiet, estimate, "frames");
+    let (bar, tracker) = args.cost.start(&recording.estimate(FrameWork::Measure))?;
     let (resume, overlay) = (!args.fresh, args.overlay);
     let report = measure_recording(&setup, &recording, &args.out, resume, overlay, &tracker)?;
     bar.finish_and_clear();

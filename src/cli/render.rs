@@ -1,7 +1,7 @@
 //! `glare render`: synthetic frames of a scene as its camera records them, with a truth file
 //! per frame. Parses, calls `glare::render`, presents.
 
-use super::progress;
+use super::correction_args::FrameCostArgs;
 use crate::cli::common;
 use anyhow::{Context, Result};
 use clap::Args;
@@ -63,9 +63,8 @@ pub struct RenderArgs {
     /// Keep frames already in --out (both files present).
     #[arg(long)]
     pub resume: bool,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub cost: FrameCostArgs,
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
@@ -97,7 +96,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     };
     settings.set_irradiance(&args.irradiance)?;
     let job = RenderJob::new(&scene, &settings, schedule)?;
-    let (bar, tracker) = progress::start(args.quiet, job.estimated_s(), "frames");
+    let (bar, tracker) = args.cost.start(&job.estimate())?;
     let summary = job.run(&args.out, format, args.resume, &tracker)?;
     bar.finish_and_clear();
     if args.json {

@@ -11,6 +11,7 @@
 //! free sphere renders up to 2× slower, a loaded machine slower still.
 
 use super::Recording;
+use crate::error::{require_positive, GlareError, Result};
 
 /// What is done per frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,13 +45,86 @@ impl FrameWork {
     }
 }
 
+/// The cost of one run before it starts, with what it assumes.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct FrameEstimate {
+    #[serde(skip)]
+    pub work: FrameWork,
+    pub frames: usize,
+    /// Pixels per frame.
+    pub pixels: u64,
+    pub estimated_s: f64,
+}
+
+impl FrameWork {
+    /// The estimate of `frames` frames of `pixels` each.
+    pub fn estimate(self, frames: usize, pixels: u64) -> FrameEstimate {
+        FrameEstimate {
+            work: self,
+            frames,
+            pixels,
+            estimated_s: self.estimate_s(frames, pixels),
+        }
+    }
+
+    /// The estimate over several recordings (a calibration's, one per light): frames and
+    /// seconds added, the largest frame size.
+    pub fn estimate_all<'a>(
+        self,
+        recordings: impl IntoIterator<Item = &'a Recording>,
+    ) -> FrameEstimate {
+        let mut total = self.estimate(0, 0);
+        for r in recordings {
+            let e = r.estimate(self);
+            total.frames += e.frames;
+            total.pixels = total.pixels.max(e.pixels);
+            total.estimated_s += e.estimated_s;
+        }
+        total
+    }
+}
+
+impl FrameEstimate {
+    /// Refuses an estimate above `max_seconds` (`--max-seconds`), naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: Option<f64>) -> Result<()> {
+        let Some(max) = max_seconds else {
+            return Ok(());
+        };
+        require_positive("max-seconds", max)?;
+        if self.estimated_s <= max {
+            return Ok(());
+        }
+        let cheaper = match self.work {
+            FrameWork::Render => {
+                "fewer --frames, a smaller camera frame_px in the scene, or --resume"
+            }
+            FrameWork::Measure => "fewer frames in --input, or a resumed run (without --fresh)",
+            FrameWork::Correct => "fewer frames in --input, or --resume",
+            FrameWork::Statistics => "fewer frames in the recordings",
+        };
+        Err(GlareError::invalid(
+            "max-seconds",
+            max,
+            format!(
+                "a budget ≥ the estimate {:.1} s ({} frames of {:.2} Mpixel at {} core-s/Mpixel \
+                 over {} threads); cheaper: {cheaper}",
+                self.estimated_s,
+                self.frames,
+                self.pixels as f64 * 1e-6,
+                self.work.core_seconds_per_megapixel(),
+                rayon::current_num_threads()
+            ),
+        ))
+    }
+}
+
 impl Recording {
-    /// Estimated wall seconds for `work` on every frame (the frame size of the first readable
-    /// header; 0 when none is readable).
-    pub fn estimate_s(&self, work: FrameWork) -> f64 {
+    /// The estimate of `work` on every frame (the frame size of the first readable header; 0
+    /// pixels when none is readable).
+    pub fn estimate(&self, work: FrameWork) -> FrameEstimate {
         let pixels = self
             .reference_size()
             .map_or(0, |((w, h), _)| w as u64 * h as u64);
-        work.estimate_s(self.frame_count(), pixels)
+        work.estimate(self.frame_count(), pixels)
     }
 }

@@ -34,7 +34,7 @@ pub use calibrate::{
     FrameStatistic, LightCalibration, Statistic,
 };
 pub use correct::{Corrected, CorrectionOptions, Corrector, FrameStats, Output, CHUNK};
-pub use cost::FrameWork;
+pub use cost::{FrameEstimate, FrameWork};
 pub use frame::{Frame, Plane};
 pub use io::{
     encode_png_gray16, encode_png_gray8, encode_png_rgb, encode_tiff_gray16, encode_tiff_gray32f,

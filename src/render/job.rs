@@ -5,7 +5,7 @@ use super::frame::{RenderSettings, Renderer};
 use super::schedule::{FrameParams, Schedule};
 use super::sequence::{render_sequence, FrameFormat, FrameOutcome};
 use crate::error::Result;
-use crate::imaging::FrameWork;
+use crate::imaging::{FrameEstimate, FrameWork};
 use crate::progress::Progress;
 use crate::scene::Scene;
 use crate::spectrum::MatrixRecord;
@@ -40,7 +40,7 @@ pub struct RenderSummary {
     pub lights: Vec<String>,
     /// The scene's ASC matrix the lights are mixed with (paper Eqs. 10–12).
     pub transfer_matrix: MatrixRecord,
-    /// The up-front estimate ([`RenderJob::estimated_s`]).
+    /// The up-front estimate ([`RenderJob::estimate`]).
     pub estimated_s: f64,
     /// From the job's set-up to the last frame.
     pub elapsed_s: f64,
@@ -62,10 +62,10 @@ impl RenderJob {
         })
     }
 
-    /// Estimated wall seconds for every frame ([`FrameWork::Render`]).
-    pub fn estimated_s(&self) -> f64 {
+    /// The cost of every frame before rendering ([`FrameWork::Render`]).
+    pub fn estimate(&self) -> FrameEstimate {
         let r = self.renderer.raster();
-        FrameWork::Render.estimate_s(self.frames.len(), r.width as u64 * r.height as u64)
+        FrameWork::Render.estimate(self.frames.len(), r.width as u64 * r.height as u64)
     }
 
     /// Renders into `out_dir` ([`render_sequence`]); `progress` counts frames.
@@ -76,7 +76,7 @@ impl RenderJob {
         resume: bool,
         progress: &dyn Progress,
     ) -> Result<RenderSummary> {
-        let estimated_s = self.estimated_s();
+        let estimated_s = self.estimate().estimated_s;
         let report = render_sequence(
             &self.renderer,
             &self.frames,
