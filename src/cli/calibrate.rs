@@ -1,7 +1,8 @@
 //! `glare calibrate`: the transfer matrix from calibration recordings, one per light with only
 //! that light on (ISC, paper section 2.3).
 
-use super::correction_args::{FrameCostArgs, LevelArgs};
+use super::common::CostArgs;
+use super::correction_args::{self, LevelArgs};
 use crate::cli::common::Timer;
 use crate::cli::crosstalk::{check_condition, report_matrix};
 use anyhow::{bail, Result};
@@ -35,7 +36,7 @@ pub struct CalibrateArgs {
     #[arg(long)]
     pub max_condition: Option<f64>,
     #[command(flatten)]
-    pub cost: FrameCostArgs,
+    pub cost: CostArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -60,7 +61,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
         channels: args.channels.clone(),
     };
     let estimate = FrameWork::Statistics.estimate_all(sets.iter().map(|(_, r)| r));
-    let (bar, tracker) = args.cost.start(&estimate)?;
+    let (bar, tracker) = correction_args::start(&args.cost, &estimate)?;
     let cal = imaging::calibrate_with_progress(&sets, &options, &tracker)?;
     bar.finish_and_clear();
     check_condition(&cal.matrix, args.max_condition)?;

@@ -1,7 +1,8 @@
 //! `glare correct`: separates recorded RGB frames into one image per light with the matrix
 //! file of `glare crosstalk` or `glare calibrate` (paper Eq. 13), plus a clipping mask per frame.
 
-use super::correction_args::{CorrectionArgs, FrameCostArgs};
+use super::common::CostArgs;
+use super::correction_args::{self, CorrectionArgs};
 use crate::cli::common::Timer;
 use anyhow::{bail, Result};
 use clap::{Args, ValueEnum};
@@ -35,7 +36,7 @@ pub struct CorrectArgs {
     #[arg(long)]
     pub resume: bool,
     #[command(flatten)]
-    pub cost: FrameCostArgs,
+    pub cost: CostArgs,
     /// Print the full report (every frame) as JSON.
     #[arg(long)]
     pub json: bool,
@@ -55,7 +56,8 @@ pub fn run(args: CorrectArgs) -> Result<()> {
         format,
         resume: args.resume,
     };
-    let (bar, tracker) = args.cost.start(&recording.estimate(FrameWork::Correct))?;
+    let (bar, tracker) =
+        correction_args::start(&args.cost, &recording.estimate(FrameWork::Correct))?;
     let matrix_json = corrector.matrix().to_json();
     let report =
         imaging::correct_recording(&recording, &corrector, &matrix_json, &options, &tracker)?;

@@ -2,6 +2,7 @@
 //! `crosstalk-metric`: matrix file and levels; `calibrate`: levels only) and the budget and
 //! progress (those three, `render` and `measure`).
 
+use super::common::CostArgs;
 use anyhow::Result;
 use clap::Args;
 use glare::imaging::{CorrectionOptions, Corrector, FrameEstimate};
@@ -42,26 +43,13 @@ impl CorrectionArgs {
     }
 }
 
-/// Budget and progress of the frame-by-frame commands (render, measure, correct, calibrate,
-/// crosstalk-metric).
-#[derive(Args, Debug, Clone)]
-pub struct FrameCostArgs {
-    /// Refuse to start when the estimate is above this many seconds.
-    #[arg(long)]
-    pub max_seconds: Option<f64>,
-    /// No progress bar or estimate on stderr.
-    #[arg(long)]
-    pub quiet: bool,
-}
-
-impl FrameCostArgs {
-    /// Checks the budget, prints a long estimate, and returns the bar and its tracker.
-    pub fn start(&self, estimate: &FrameEstimate) -> Result<(ProgressBar, impl Progress)> {
-        estimate.check_budget(self.max_seconds)?;
-        Ok(super::progress::start(
-            self.quiet,
-            estimate.estimated_s,
-            "frames",
-        ))
-    }
+/// Checks `--max-seconds` against the estimate, prints a long estimate (unless `--quiet`),
+/// and returns the frame bar and the progress that drives it.
+pub fn start(cost: &CostArgs, estimate: &FrameEstimate) -> Result<(ProgressBar, impl Progress)> {
+    estimate.check_budget(cost.max_seconds)?;
+    Ok(super::progress::start(
+        cost.quiet,
+        estimate.estimated_s,
+        "frames",
+    ))
 }

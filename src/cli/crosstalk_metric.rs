@@ -1,7 +1,8 @@
 //! `glare crosstalk-metric`: on a recording with one light on, the mean of every channel before
 //! and of every light after correction, per frame, with clipped frames flagged (paper Fig. 6).
 
-use super::correction_args::{CorrectionArgs, FrameCostArgs};
+use super::common::CostArgs;
+use super::correction_args::{self, CorrectionArgs};
 use crate::cli::common::{self, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
@@ -26,7 +27,7 @@ pub struct CrosstalkMetricArgs {
     #[arg(long)]
     pub csv: Option<PathBuf>,
     #[command(flatten)]
-    pub cost: FrameCostArgs,
+    pub cost: CostArgs,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -36,9 +37,8 @@ pub fn run(args: CrosstalkMetricArgs) -> Result<()> {
     let timer = Timer::start();
     let corrector = args.correction.corrector()?;
     let recording = Recording::open(&args.input)?;
-    let (bar, tracker) = args
-        .cost
-        .start(&recording.estimate(FrameWork::Statistics))?;
+    let (bar, tracker) =
+        correction_args::start(&args.cost, &recording.estimate(FrameWork::Statistics))?;
     let metric = imaging::crosstalk_metric_with_progress(
         &recording,
         corrector.matrix(),

@@ -1,9 +1,9 @@
 //! `glare measure`: the paper's evaluation of real or rendered recordings. Parses, calls
 //! `glare::measure`, presents.
 
-use super::correction_args::FrameCostArgs;
+use super::common::CostArgs;
+use super::correction_args;
 use crate::cli::common;
-use crate::cli::render::load_scene;
 use anyhow::Result;
 use clap::Args;
 use glare::imaging::{FrameWork, Recording};
@@ -37,17 +37,18 @@ pub struct MeasureArgs {
     #[arg(long)]
     pub overlay: bool,
     #[command(flatten)]
-    pub cost: FrameCostArgs,
+    pub cost: CostArgs,
     /// Print the measurements as one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
 }
 
 pub fn run(args: MeasureArgs) -> Result<()> {
-    let scene = load_scene(args.scene.as_deref())?;
+    let scene = glare::scene::Scene::load(args.scene.as_deref())?;
     let setup = MeasureSetup::for_scene(&scene, args.matrix.as_deref(), args.saturation)?;
     let recording = Recording::open(&args.input)?;
-    let (bar, tracker) = args.cost.start(&recording.estimate(FrameWork::Measure))?;
+    let (bar, tracker) =
+        correction_args::start(&args.cost, &recording.estimate(FrameWork::Measure))?;
     let (resume, overlay) = (!args.fresh, args.overlay);
     let report = measure_recording(&setup, &recording, &args.out, resume, overlay, &tracker)?;
     bar.finish_and_clear();

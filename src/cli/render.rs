@@ -1,15 +1,16 @@
 //! `glare render`: synthetic frames of a scene as its camera records them, with a truth file
 //! per frame. Parses, calls `glare::render`, presents.
 
-use super::correction_args::FrameCostArgs;
+use super::common::CostArgs;
+use super::correction_args;
 use crate::cli::common;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::render::{
     noise::SensorModel, FrameFormat, RenderJob, RenderSettings, Schedule, ScheduleText,
 };
 use glare::scene::Scene;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -64,14 +65,14 @@ pub struct RenderArgs {
     #[arg(long)]
     pub resume: bool,
     #[command(flatten)]
-    pub cost: FrameCostArgs,
+    pub cost: CostArgs,
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
 }
 
 pub fn run(args: RenderArgs) -> Result<()> {
-    let scene = load_scene(args.scene.as_deref())?;
+    let scene = Scene::load(args.scene.as_deref())?;
     let format = FrameFormat::parse("--format", &args.format)?;
     let text = ScheduleText {
         aspect: args.aspect.as_deref(),
@@ -96,7 +97,7 @@ pub fn run(args: RenderArgs) -> Result<()> {
     };
     settings.set_irradiance(&args.irradiance)?;
     let job = RenderJob::new(&scene, &settings, schedule)?;
-    let (bar, tracker) = args.cost.start(&job.estimate())?;
+    let (bar, tracker) = correction_args::start(&args.cost, &job.estimate())?;
     let summary = job.run(&args.out, format, args.resume, &tracker)?;
     bar.finish_and_clear();
     if args.json {
@@ -104,16 +105,4 @@ pub fn run(args: RenderArgs) -> Result<()> {
     }
     print!("{}", summary.text());
     Ok(())
-}
-
-/// The scene of a TOML file, or the default scene of `render` and `measure`.
-pub fn load_scene(path: Option<&Path>) -> Result<Scene> {
-    Ok(match path {
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("reading scene file {}", path.display()))?;
-            Scene::from_toml(&text, &path.display().to_string())?
-        }
-        None => Scene::paper_rig(),
-    })
 }
