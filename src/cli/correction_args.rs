@@ -1,9 +1,13 @@
-//! The correction arguments shared by `glare correct`, `crosstalk-metric` (matrix file and
-//! levels) and `calibrate` (levels only).
+//! The arguments shared by the frame-by-frame commands: the correction (`glare correct`,
+//! `crosstalk-metric`: matrix file and levels; `calibrate`: levels only) and the budget and
+//! progress (those three, `render` and `measure`).
 
+use super::common::CostArgs;
 use anyhow::Result;
 use clap::Args;
-use glare::imaging::{CorrectionOptions, Corrector};
+use glare::imaging::{CorrectionOptions, Corrector, FrameEstimate};
+use glare::progress::Progress;
+use indicatif::ProgressBar;
 use std::path::PathBuf;
 
 /// Saturation and dark levels of the recorded frames.
@@ -37,4 +41,15 @@ impl CorrectionArgs {
         };
         Ok(Corrector::from_matrix_file(&self.matrix, &options)?)
     }
+}
+
+/// Checks `--max-seconds` against the estimate, prints a long estimate (unless `--quiet`),
+/// and returns the frame bar and the progress that drives it.
+pub fn start(cost: &CostArgs, estimate: &FrameEstimate) -> Result<(ProgressBar, impl Progress)> {
+    estimate.check_budget(cost.max_seconds)?;
+    Ok(super::progress::start(
+        cost.quiet,
+        estimate.estimated_s,
+        "frames",
+    ))
 }
