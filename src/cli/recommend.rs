@@ -20,10 +20,14 @@ pub struct RecommendArgs {
     #[arg(long)]
     pub json: bool,
     /// The rig's alignment tolerance in θ and Φ, degrees.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = PlacementOptions::default().alignment_tolerance_deg,
+        allow_negative_numbers = true,
+    )]
     pub tolerance: f64,
     /// Grid nodes per axis of the ±tolerance box scan.
-    #[arg(long, default_value_t = 21)]
+    #[arg(long, default_value_t = PlacementOptions::default().box_points)]
     pub box_points: usize,
     /// Write separation and visibility against elevation (0…60°) to this .png or .svg file.
     #[arg(long)]

@@ -76,8 +76,9 @@ pub use rig::{
     GlarePoint, LightSummary, RejectReason, Rejected, RigLight, RigSummary, CONTOUR_POINTS_RANGE,
 };
 pub use study::{
-    run_study, run_study_tracked, study_plots, write_study, CurveExtremes, EllipsoidStudy,
-    EllipsoidStudyResult, GridSpec, LoadedStudy, ShapeSpec, StudyPlot, ViewsSpec,
+    grid_text, run_study, run_study_tracked, study_plots, write_study, CurveExtremes,
+    EllipsoidStudy, EllipsoidStudyResult, GridSpec, LoadedStudy, ShapeSpec, StudyPlot, ViewsSpec,
+    PAPER_ASPECTS, PAPER_ROTATIONS_DEG,
 };
 pub use sweep::{
     sweep, sweep_figures, sweep_tracked, SweepCurve, SweepEstimate, SweepLight, SweepResult,

@@ -72,11 +72,22 @@ fn default_rotation() -> f64 {
 fn default_view_rotations() -> Vec<f64> {
     vec![0.0, 45.0, 90.0, 135.0, 180.0] // paper Fig. 13a–e, a and e the same drop
 }
+/// Aspect ratios of paper Figs. 15 and 17 (section 4.2: A = 1.0 … 1.4 by 0.05).
+pub const PAPER_ASPECTS: GridSpec = [1.0, 1.4, 0.05];
+/// Rotations φ of those figures, degrees.
+pub const PAPER_ROTATIONS_DEG: GridSpec = [0.0, 180.0, 1.0];
+
+/// A grid as `start:stop:step`, the text [`crate::scene::text::grid_or_value`] reads.
+pub fn grid_text(spec: GridSpec) -> String {
+    let [a, b, s] = spec;
+    format!("{a:?}:{b:?}:{s:?}")
+}
+
 fn default_aspects() -> GridSpec {
-    [1.0, 1.4, 0.05] // paper section 4.2
+    PAPER_ASPECTS
 }
 fn default_rotations() -> GridSpec {
-    [0.0, 180.0, 1.0]
+    PAPER_ROTATIONS_DEG
 }
 fn default_fig17_lights() -> Vec<String> {
     vec!["red".into()]
@@ -402,6 +413,21 @@ pub fn write_study(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grid_texts_read_back() {
+        for spec in [PAPER_ASPECTS, PAPER_ROTATIONS_DEG] {
+            let text = grid_text(spec);
+            let [a, b, s] = spec;
+            let want = limits::grid("g", a, b, s, 100_000).unwrap();
+            assert_eq!(
+                crate::scene::text::grid_or_value("g", &text).unwrap(),
+                want,
+                "{text}"
+            );
+        }
+        assert_eq!(grid_text(PAPER_ASPECTS), "1.0:1.4:0.05");
+    }
 
     #[test]
     fn defaults_are_the_papers_grids_and_bad_fields_are_named() {

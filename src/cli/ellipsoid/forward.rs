@@ -14,7 +14,7 @@ pub struct ForwardArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub rotation_deg: f64,
     /// Points of the contour polyline.
-    #[arg(long, default_value_t = 360)]
+    #[arg(long, default_value_t = el::ForwardOptions::default().contour_points)]
     pub contour_points: usize,
     #[command(flatten)]
     pub rig: RigArgs,

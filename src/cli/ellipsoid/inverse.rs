@@ -21,10 +21,18 @@ pub struct InverseArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub height_green: Option<f64>,
     /// 1σ error of each measured position, pixels.
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = el::InverseOptions::default().pixel_error_px,
+        allow_negative_numbers = true,
+    )]
     pub pixel_error: f64,
     /// Largest aspect ratio searched.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = el::InverseOptions::default().aspect_max,
+        allow_negative_numbers = true,
+    )]
     pub aspect_max: f64,
     #[command(flatten)]
     pub rig: RigArgs,

@@ -13,10 +13,10 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub struct SweepArgs {
     /// Aspect ratios: start:stop:step or a single value.
-    #[arg(long, default_value = "1.0:1.4:0.05")]
+    #[arg(long, default_value_t = el::grid_text(el::PAPER_ASPECTS))]
     pub aspect: String,
     /// Rotations φ in degrees: start:stop:step or a single value.
-    #[arg(long, default_value = "0:180:1")]
+    #[arg(long, default_value_t = el::grid_text(el::PAPER_ROTATIONS_DEG))]
     pub rotation: String,
     /// Write the plot (PNG or SVG): one panel per light.
     #[arg(long)]
