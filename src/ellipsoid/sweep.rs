@@ -47,8 +47,9 @@ pub const MAX_SWEEP_POINTS: usize = 2_000_000;
 /// backlight, an upper bound). Measured with `glare ellipsoid sweep --aspect 1:1.4:0.0005`
 /// (801 A × 181 φ, the section 4.2 rig, release build) as user time over points on an Intel
 /// Xeon @ 2.00GHz, 2 cores, AVX-512: 8.0 µs with one lateral light, 9.2 µs with two (three
-/// runs each, ±2 %). Wall time on the 2 threads was 1.5–2.0 s for the 145 k points at a load
-/// average of 4 (other jobs), 0.67 s by this estimate.
+/// runs each, ±2 %). The cost grows with A: 12.5 µs at A = 1.5…2.4, 10.4 µs at 2.6…3 (three
+/// lights), so wider sweeps run up to ~1.4× the estimate. Wall time of the 145 k points was
+/// 1.3–1.6 s at a load average of 4 (other jobs held a core), 0.67 s by this estimate.
 pub const SWEEP_POINT_BASE_S: f64 = 6.8e-6;
 /// CPU seconds of one lateral light's p = 0 reflection at one sweep point (same measurement).
 pub const SWEEP_POINT_LIGHT_S: f64 = 1.2e-6;
