@@ -4,11 +4,13 @@
 
 use super::drop::EllipsoidShape;
 use super::rig::{EllipsoidRig, ForwardOptions, ForwardResult};
-use super::sweep::{sweep, SweepResult};
+use super::sweep::{sweep_tracked, SweepEstimate, SweepResult};
 use crate::error::{require_positive, GlareError, Result};
-use crate::plot::Figure;
-use crate::scene::limits;
+use crate::plot::{Figure, ImageFormat};
+use crate::progress::{Progress, Silent};
+use crate::scene::{limits, Scene};
 use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
 
 /// `[start, stop, step]` of a grid.
 pub type GridSpec = [f64; 3];
@@ -70,11 +72,22 @@ fn default_rotation() -> f64 {
 fn default_view_rotations() -> Vec<f64> {
     vec![0.0, 45.0, 90.0, 135.0, 180.0] // paper Fig. 13a–e, a and e the same drop
 }
+/// Aspect ratios of paper Figs. 15 and 17 (section 4.2: A = 1.0 … 1.4 by 0.05).
+pub const PAPER_ASPECTS: GridSpec = [1.0, 1.4, 0.05];
+/// Rotations φ of those figures, degrees.
+pub const PAPER_ROTATIONS_DEG: GridSpec = [0.0, 180.0, 1.0];
+
+/// A grid as `start:stop:step`, the text [`crate::scene::text::grid_or_value`] reads.
+pub fn grid_text(spec: GridSpec) -> String {
+    let [a, b, s] = spec;
+    format!("{a:?}:{b:?}:{s:?}")
+}
+
 fn default_aspects() -> GridSpec {
-    [1.0, 1.4, 0.05] // paper section 4.2
+    PAPER_ASPECTS
 }
 fn default_rotations() -> GridSpec {
-    [0.0, 180.0, 1.0]
+    PAPER_ROTATIONS_DEG
 }
 fn default_fig17_lights() -> Vec<String> {
     vec!["red".into()]
@@ -138,6 +151,19 @@ impl EllipsoidStudy {
         Ok(())
     }
 
+    /// Reads and checks the study file at `path` and loads the scene it names (relative to the
+    /// file's directory), or the built-in rig of section 4.2 ([`super::paper_encoding_scene`]).
+    pub fn load(path: &Path) -> Result<LoadedStudy> {
+        let text = crate::scene::read_text(path, "study file")?;
+        let study = EllipsoidStudy::from_toml_str(&text, &path.display().to_string())?;
+        let scene = match &study.scene {
+            Some(name) => Scene::load(Some(&path.parent().unwrap_or(Path::new(".")).join(name)))?,
+            None => super::paper_encoding_scene(),
+        };
+        let rig = EllipsoidRig::from_scene(&scene)?;
+        Ok(LoadedStudy { study, scene, rig })
+    }
+
     /// The aspect ratios of the sweep.
     pub fn aspect_grid(&self) -> Result<Vec<f64>> {
         let [a, b, s] = self.aspects;
@@ -152,6 +178,33 @@ impl EllipsoidStudy {
     pub fn rotation_grid(&self) -> Result<Vec<f64>> {
         let [a, b, s] = self.rotations_deg;
         limits::grid("rotations_deg", a, b, s, 100_000)
+    }
+}
+
+/// A study file with the scene it names and that scene's rig ([`EllipsoidStudy::load`]).
+#[derive(Debug, Clone)]
+pub struct LoadedStudy {
+    pub study: EllipsoidStudy,
+    pub scene: Scene,
+    pub rig: EllipsoidRig,
+}
+
+impl LoadedStudy {
+    /// The study's cost before running it: the sweep and the checked views of Figs. 13/14.
+    pub fn estimate(&self) -> Result<SweepEstimate> {
+        let s = &self.study;
+        let views = s.fig13.rotations_deg.len() + 2;
+        Ok(SweepEstimate::new(
+            &self.rig,
+            s.aspect_grid()?.len(),
+            s.rotation_grid()?.len(),
+            views,
+        ))
+    }
+
+    /// [`run_study_tracked`] on the loaded rig.
+    pub fn run(&self, progress: &dyn Progress) -> Result<EllipsoidStudyResult> {
+        run_study_tracked(&self.study, &self.rig, &self.scene.name, progress)
     }
 }
 
@@ -190,6 +243,16 @@ pub fn run_study(
     rig: &EllipsoidRig,
     scene_name: &str,
 ) -> Result<EllipsoidStudyResult> {
+    run_study_tracked(study, rig, scene_name, &Silent)
+}
+
+/// [`run_study`], counting the sweep's (A, φ) points and the checked views in `progress`.
+pub fn run_study_tracked(
+    study: &EllipsoidStudy,
+    rig: &EllipsoidRig,
+    scene_name: &str,
+    progress: &dyn Progress,
+) -> Result<EllipsoidStudyResult> {
     let start = std::time::Instant::now();
     study.validate()?;
     let f3 = study.vertical_half_axis_mm;
@@ -202,15 +265,23 @@ pub fn run_study(
         rotation_deg,
         vertical_half_axis_mm: f3,
     };
+    let checked = study.fig13.rotations_deg.len() as u64 + 2;
+    progress.add_work(checked);
     let views = std::iter::once(0.0)
         .chain(study.fig13.rotations_deg.iter().copied())
-        .map(|phi| rig.forward(shape(study.fig13.aspect, phi), &options))
+        .map(|phi| {
+            let f = rig.forward(shape(study.fig13.aspect, phi), &options);
+            progress.work_done(1);
+            f
+        })
         .collect::<Result<Vec<_>>>()?;
     let one = rig.forward(
         shape(study.fig14.aspect, study.fig14.rotation_deg),
         &options,
     )?;
-    let sweep = sweep(rig, &study.aspect_grid()?, &study.rotation_grid()?, f3)?;
+    progress.work_done(1);
+    let (aspects, rotations) = (study.aspect_grid()?, study.rotation_grid()?);
+    let sweep = sweep_tracked(rig, &aspects, &rotations, f3, progress)?;
     let mut extremes = Vec::new();
     for light in &sweep.lights {
         for curve in &light.curves {
@@ -308,9 +379,55 @@ pub fn study_plots(result: &EllipsoidStudyResult) -> Result<Vec<StudyPlot>> {
     ])
 }
 
+/// Writes the study's images (`NAME-fig13.png` … or `.svg`) and `NAME.json` into `dir`
+/// (created if missing; each file through a temporary and a rename). Returns the paths.
+pub fn write_study(
+    result: &EllipsoidStudyResult,
+    dir: &Path,
+    format: ImageFormat,
+) -> Result<Vec<PathBuf>> {
+    let ext = match format {
+        ImageFormat::Svg => "svg",
+        ImageFormat::Png => "png",
+    };
+    crate::report::require_finite(result, "study JSON")?;
+    let name = &result.study.name;
+    let mut written = Vec::new();
+    for p in study_plots(result)? {
+        let path = dir.join(format!("{name}-{}.{ext}", p.key));
+        let bytes = crate::plot::render_grid(&p.figures, p.columns, p.size, format)?;
+        crate::report::write_atomic(&path, &bytes)?;
+        written.push(path);
+    }
+    let json = dir.join(format!("{name}.json"));
+    let mut bytes = serde_json::to_vec_pretty(result).map_err(|e| GlareError::Io {
+        path: json.display().to_string(),
+        message: e.to_string(),
+    })?;
+    bytes.push(b'\n');
+    crate::report::write_atomic(&json, &bytes)?;
+    written.push(json);
+    Ok(written)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grid_texts_read_back() {
+        for spec in [PAPER_ASPECTS, PAPER_ROTATIONS_DEG] {
+            let text = grid_text(spec);
+            let [a, b, s] = spec;
+            let want = limits::grid("g", a, b, s, 100_000).unwrap();
+            assert_eq!(
+                crate::scene::text::grid_or_value("g", &text).unwrap(),
+                want,
+                "{text}"
+            );
+        }
+        assert_eq!(grid_text(PAPER_ASPECTS), "1.0:1.4:0.05");
+    }
 
     #[test]
     fn defaults_are_the_papers_grids_and_bad_fields_are_named() {

@@ -1,11 +1,10 @@
 //! `glare ellipsoid inverse`: (A, φ) from measured Δ of the red and green p = 0 glare points.
 
 use super::{emit, rig_of, RigArgs};
-use crate::cli::common::Timer;
 use anyhow::bail;
 use anyhow::Result;
 use clap::Args;
-use glare::ellipsoid::{self as el, Measurement};
+use glare::ellipsoid::{self as el, Measurement, Timed};
 use glare::GlareError;
 
 #[derive(Args, Debug)]
@@ -22,16 +21,24 @@ pub struct InverseArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub height_green: Option<f64>,
     /// 1σ error of each measured position, pixels.
-    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = el::InverseOptions::default().pixel_error_px,
+        allow_negative_numbers = true,
+    )]
     pub pixel_error: f64,
     /// Largest aspect ratio searched.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    #[arg(
+        long,
+        default_value_t = el::InverseOptions::default().aspect_max,
+        allow_negative_numbers = true,
+    )]
     pub aspect_max: f64,
     #[command(flatten)]
     pub rig: RigArgs,
 }
 
-pub fn inverse(args: InverseArgs, timer: Timer) -> Result<()> {
+pub fn inverse(args: InverseArgs) -> Result<()> {
     let rig = rig_of(&args.rig)?;
     let mut measurements = Vec::new();
     for (light, delta, height, flag) in [
@@ -63,10 +70,11 @@ pub fn inverse(args: InverseArgs, timer: Timer) -> Result<()> {
         vertical_half_axis_mm: args.rig.vertical_half_axis_mm,
         fit_tolerance_px: None,
     };
-    let result = el::inverse(&rig, &measurements, options)?;
+    let timed = Timed::run(|| el::inverse(&rig, &measurements, options))?;
     if args.rig.json {
-        return emit(&result, &timer);
+        return emit(&timed);
     }
+    let result = &timed.result;
     println!("{}", result.statement);
     for s in &result.solutions {
         println!(

@@ -6,8 +6,7 @@ mod inverse;
 mod study;
 mod sweep;
 
-use super::common::{print_json, Timer};
-use super::run::load_scene;
+use super::common::print_json;
 use anyhow::Result;
 use clap::{Args, Subcommand};
 use glare::ellipsoid::{self as el, EllipsoidRig};
@@ -45,25 +44,26 @@ pub struct RigArgs {
 }
 
 pub fn run(args: EllipsoidArgs) -> Result<()> {
-    let timer = Timer::start();
     match args.command {
-        EllipsoidCommand::Forward(a) => forward::forward(a, timer),
-        EllipsoidCommand::Inverse(a) => inverse::inverse(a, timer),
-        EllipsoidCommand::Sweep(a) => sweep::sweep(a, timer),
-        EllipsoidCommand::Study(a) => study::study(a, timer),
+        EllipsoidCommand::Forward(a) => forward::forward(a),
+        EllipsoidCommand::Inverse(a) => inverse::inverse(a),
+        EllipsoidCommand::Sweep(a) => sweep::sweep(a),
+        EllipsoidCommand::Study(a) => study::study(a),
     }
 }
 
 pub(super) fn rig_of(args: &RigArgs) -> Result<EllipsoidRig> {
     let scene = match &args.scene {
-        Some(_) => load_scene(args.scene.as_ref())?,
+        Some(path) => glare::scene::Scene::load(Some(path))?,
         None => el::paper_encoding_scene(),
     };
     Ok(EllipsoidRig::from_scene(&scene)?)
 }
 
-pub(super) fn emit(value: impl serde::Serialize, timer: &Timer) -> Result<()> {
-    let mut v = serde_json::to_value(value)?;
-    v["elapsed_s"] = serde_json::json!(timer.elapsed_s());
-    print_json(&v)
+/// The unit the progress bar counts.
+pub(super) const UNIT: &str = "(A, φ) points";
+
+/// Prints a typed result as JSON (keys sorted, as before).
+pub(super) fn emit(value: impl serde::Serialize) -> Result<()> {
+    print_json(&glare::report::json_value(&value, "ellipsoid result")?)
 }
