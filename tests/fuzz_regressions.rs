@@ -136,4 +136,16 @@ fn corpus_depth() {
         }
         eprintln!("{kind}: {ok} accepted and planned, {refused} refused");
     }
+    let (mut ok, mut refused) = (0, 0);
+    for entry in std::fs::read_dir(root.join("scene_values"))
+        .into_iter()
+        .flatten()
+    {
+        let bytes = std::fs::read(entry.unwrap().path()).unwrap();
+        match glare::fuzz_check::scene_values(&bytes) {
+            Ok(()) => ok += 1,
+            Err(_) => refused += 1,
+        }
+    }
+    eprintln!("scene_values: {ok} accepted, planned and placed, {refused} refused");
 }

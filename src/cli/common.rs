@@ -60,6 +60,30 @@ impl MediumArgs {
     }
 }
 
+/// The real index for GO, from `--wavelength` and the media or `--index` directly, and the
+/// highest order `--pmax` (shared by `glare orders` and `glare rainbow`).
+#[derive(Args, Debug, Clone)]
+pub struct GoIndexArgs {
+    /// Vacuum wavelength in nm (with --medium/--surrounding).
+    #[arg(long)]
+    pub wavelength: Option<f64>,
+    /// Real relative index m given directly (replaces --wavelength and the media).
+    #[arg(long, conflicts_with = "wavelength")]
+    pub index: Option<f64>,
+    #[command(flatten)]
+    pub medium: MediumArgs,
+    /// Highest Debye order p.
+    #[arg(long, default_value_t = glare::go::GoOptions::default().pmax)]
+    pub pmax: u32,
+}
+
+impl GoIndexArgs {
+    /// The real relative index and where it came from.
+    pub fn go_index(&self) -> Result<(f64, String)> {
+        self.medium.go_index(self.index, self.wavelength)
+    }
+}
+
 /// The sphere: `--x/--m`, or `--diameter-mm/--wavelength` with the medium options (shared by
 /// `glare mie`, `debye`, `image`, `convergence mie`).
 #[derive(Args, Debug, Clone)]

@@ -2,7 +2,7 @@
 //! from geometrical optics, as a table, JSON, or the "which orders appear where" map; one light
 //! with `--theta` is in `orders_light.rs`, `--model` in `orders_model.rs`.
 
-use crate::cli::common::{self, LightArgs, MediumArgs, Timer};
+use crate::cli::common::{self, GoIndexArgs, LightArgs, Timer};
 use anyhow::{bail, Result};
 use clap::Args;
 use glare::go::GoOptions;
@@ -20,17 +20,9 @@ pub struct OrdersArgs {
     /// Scattering-angle range START:STOP[:STEP] in degrees (default step 0.25).
     #[arg(long)]
     pub theta_range: Option<String>,
-    /// Vacuum wavelength in nm (with --medium/--surrounding).
-    #[arg(long)]
-    pub wavelength: Option<f64>,
-    /// Real relative index m given directly (replaces --wavelength and the media).
-    #[arg(long, conflicts_with = "wavelength")]
-    pub index: Option<f64>,
+    /// --wavelength with the media, or --index; and --pmax.
     #[command(flatten)]
-    pub medium: MediumArgs,
-    /// Highest Debye order p.
-    #[arg(long, default_value_t = 10)]
-    pub pmax: u32,
+    pub go: GoIndexArgs,
     /// Relative intensity (unpolarized, over the brightest point) from which a point is visible.
     #[arg(long, default_value_t = 1e-3)]
     pub threshold: f64,
@@ -80,9 +72,9 @@ pub fn run(args: OrdersArgs) -> Result<()> {
         return super::orders_model::run(&args);
     }
     let timer = Timer::start();
-    let (m, index_model) = args.medium.go_index(args.index, args.wavelength)?;
+    let (m, index_model) = args.go.go_index()?;
     let options = GoOptions {
-        pmax: args.pmax,
+        pmax: args.go.pmax,
         threshold: args.threshold,
         divergence_tolerance_deg: args.divergence_tolerance,
     };

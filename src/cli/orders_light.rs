@@ -30,7 +30,7 @@ pub fn run(
     }
     let light = args.light.position(theta)?;
     let cap = input::cap(args.contact_angle)?;
-    let query = match (args.wave, args.wavelength) {
+    let query = match (args.wave, args.go.wavelength) {
         (false, _) => None,
         (true, None) => bail!(GlareError::invalid(
             "wave",
@@ -41,10 +41,10 @@ pub fn run(
             wavelength_nm,
             diameter_mm: args.diameter_mm,
             half_aperture_deg: args.half_aperture_deg,
-            medium: args.medium.medium.clone(),
-            surrounding: args.medium.surrounding.clone(),
-            temperature_c: args.medium.temperature,
-            pmax: args.pmax,
+            medium: args.go.medium.medium.clone(),
+            surrounding: args.go.medium.surrounding.clone(),
+            temperature_c: args.go.medium.temperature,
+            pmax: args.go.pmax,
             threshold: args.threshold,
         }),
     };
@@ -68,7 +68,7 @@ pub fn run(
     bar.finish_and_clear();
     let plot_uv = args.plot_uv.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot_uv {
-        let fig = light_camera_view(&result.placed, args.wavelength, cap.as_ref());
+        let fig = light_camera_view(&result.placed, args.go.wavelength, cap.as_ref());
         common::write_atomic(path, &plot::render(&fig, plot::format_from_path(path)?)?)?;
     }
     if args.json {

@@ -32,7 +32,7 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
             "--model with --theta DEG"
         ));
     };
-    let Some(wavelength) = args.wavelength else {
+    let Some(wavelength) = args.go.wavelength else {
         bail!(GlareError::invalid(
             "wavelength",
             "(missing)",
@@ -42,10 +42,10 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
     let drop = DropQuery {
         diameter_mm: args.diameter_mm,
         wavelength_nm: wavelength,
-        index: args.index,
-        media: args.medium.media(),
+        index: args.go.index,
+        media: args.go.medium.media(),
     };
-    let result = answer_for_drop(&drop, theta, args.pmax, selection, args.threshold)?;
+    let result = answer_for_drop(&drop, theta, args.go.pmax, selection, args.threshold)?;
     if args.json {
         return print_json(&orders::model_answer_json(
             &result,

@@ -4,7 +4,6 @@
 //! separation, the paper's rule and 45° compared, and the alignment sensitivity.
 
 use crate::cli::common::{self, write_atomic};
-use crate::cli::run::load_scene;
 use anyhow::Result;
 use clap::Args;
 use glare::plot;
@@ -39,7 +38,7 @@ pub struct RecommendArgs {
 }
 
 pub fn run(args: RecommendArgs) -> Result<()> {
-    let scene = load_scene(args.scene.as_ref())?;
+    let scene = glare::scene::Scene::load(args.scene.as_deref())?;
     let options = PlacementOptions::for_scene(&scene, args.tolerance, args.box_points)?;
     let rec = rig::recommend_with(&scene, &options)?;
     glare::report::require_finite(&rec, "recommendation")?;

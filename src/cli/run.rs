@@ -25,12 +25,6 @@ pub struct RunArgs {
     pub cost: common::CostArgs,
 }
 
-/// The scene of a file, or the paper rig ([`Scene::load`]; kept for the callers that take a
-/// `&PathBuf`).
-pub fn load_scene(path: Option<&PathBuf>) -> Result<Scene> {
-    Ok(Scene::load(path.map(|p| p.as_path()))?)
-}
-
 pub fn run(args: RunArgs) -> Result<()> {
     let started = std::time::Instant::now();
     let scene = Scene::load(args.scene.as_deref())?;
