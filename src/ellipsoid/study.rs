@@ -400,10 +400,8 @@ pub fn write_study(
         written.push(path);
     }
     let json = dir.join(format!("{name}.json"));
-    let mut bytes = serde_json::to_vec_pretty(result).map_err(|e| GlareError::Io {
-        path: json.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let mut bytes = serde_json::to_vec_pretty(result)
+        .map_err(|e| GlareError::serialize(json.display().to_string(), e))?;
     bytes.push(b'\n');
     crate::report::write_atomic(&json, &bytes)?;
     written.push(json);

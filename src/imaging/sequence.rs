@@ -156,10 +156,8 @@ impl CorrectReport {
     /// Writes the report as [`REPORT`] in the output directory (temporary file + rename).
     pub fn write(&self) -> Result<PathBuf> {
         let path = Path::new(&self.output).join(REPORT);
-        let text = serde_json::to_string_pretty(self).map_err(|e| GlareError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = serde_json::to_string_pretty(self)
+            .map_err(|e| GlareError::serialize(path.display().to_string(), e))?;
         write_atomic(&path, text.as_bytes())?;
         Ok(path)
     }
@@ -299,10 +297,8 @@ pub fn correct_recording(
             ));
         }
     }
-    let text = serde_json::to_string_pretty(&manifest).map_err(|e| GlareError::Io {
-        path: manifest_path.display().to_string(),
-        message: e.to_string(),
-    })?;
+    let text = serde_json::to_string_pretty(&manifest)
+        .map_err(|e| GlareError::serialize(manifest_path.display().to_string(), e))?;
     write_atomic(&manifest_path, text.as_bytes())?;
 
     progress.add_work(recording.frame_count() as u64);

@@ -140,10 +140,7 @@ impl MeasureReport {
     /// The document as pretty JSON, refusing NaN/∞ (they would turn into null).
     pub fn to_json_string(&self) -> Result<String> {
         crate::report::require_finite(self, JSON_FILE)?;
-        serde_json::to_string_pretty(self).map_err(|e| GlareError::Io {
-            path: JSON_FILE.into(),
-            message: e.to_string(),
-        })
+        serde_json::to_string_pretty(self).map_err(|e| GlareError::serialize(JSON_FILE, e))
     }
 
     /// One line per frame (axis, (A, φ) with uncertainties, flags) and a closing line.

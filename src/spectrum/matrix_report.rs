@@ -10,10 +10,8 @@ use std::path::Path;
 impl TransferMatrix {
     /// Writes the matrix file that `glare correct` reads (temporary file + rename).
     pub fn write_file(&self, path: &Path) -> Result<()> {
-        let text = serde_json::to_string_pretty(&self.record()).map_err(|e| GlareError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = serde_json::to_string_pretty(&self.record())
+            .map_err(|e| GlareError::serialize(path.display().to_string(), e))?;
         crate::report::write_atomic(path, text.as_bytes())
     }
 
