@@ -2,9 +2,9 @@
 //! last line, or a real kill -9 of `glare sweep`) resumed equals an uninterrupted one, points
 //! share Mie coefficients, bad input names the field.
 
-use glare::report::sweep::{merge, read_points, run_sweep, RunOptions, Shard};
+use glare::report::sweep::{merge, points_to_run, read_points, run_sweep, RunOptions, Shard};
 use glare::scene::Scene;
-use glare::study::plan::plan_sweep;
+use glare::study::plan::{plan_sweep, plan_sweep_run};
 use glare::study::sweep::{Sweep, SweepFile};
 use serde_json::Value;
 use std::path::Path;
@@ -117,6 +117,13 @@ fn a_torn_run_resumed_equals_an_uninterrupted_run() {
         shard: None,
         resume: true,
     };
+    // the estimate of the resumed run covers the 31 points still to compute, not all 48
+    let todo = points_to_run(&s, &part, resume).unwrap();
+    assert_eq!(todo, (0..31).collect::<Vec<_>>());
+    let rest = plan_sweep_run(&s, &todo).unwrap();
+    let whole = plan_sweep(&s, None).unwrap();
+    let ratio = rest.estimated_total_s / whole.estimated_total_s;
+    assert!((ratio - 31.0 / 48.0).abs() < 1e-9, "{ratio}");
     // the progress counts only the points still to compute, and ends at its total
     let tracker = glare::progress::Tracker::new(|_, _| {});
     let r = run_sweep(&s, &part, resume, &tracker).unwrap();
@@ -292,4 +299,24 @@ fn the_committed_elevation_sweep_is_the_papers_study() {
     let s = sweep(&text);
     assert_eq!(s.points.len(), 6 * 5 * 2);
     assert!(s.file.outputs.images && s.file.outputs.glare_points);
+}
+
+#[test]
+fn a_shard_or_a_finished_run_is_planned_for_what_it_computes() {
+    let s = sweep(IMAGE_SWEEP);
+    let dir = tempfile::tempdir().unwrap();
+    let shard = RunOptions {
+        shard: Some(Shard::parse("1/2").unwrap()),
+        resume: false,
+    };
+    assert_eq!(points_to_run(&s, dir.path(), shard).unwrap(), vec![1]);
+    let one = plan_sweep_run(&s, &[1]).unwrap();
+    let all = plan_sweep_run(&s, &[0, 1, 2]).unwrap();
+    assert!(one.estimated_total_s > 0.0 && one.estimated_total_s < all.estimated_total_s);
+    // nothing left: a zero estimate with no window, and finite JSON
+    let none = plan_sweep_run(&s, &[]).unwrap();
+    assert_eq!(none.estimated_total_s, 0.0);
+    assert!(glare::report::first_non_finite(&none).is_none());
+    let msg = plan_sweep_run(&s, &[3]).unwrap_err().to_string();
+    assert!(msg.contains("sweep point"), "{msg}");
 }

@@ -5,7 +5,7 @@
 use crate::cli::common::{print_json, CostArgs};
 use anyhow::Result;
 use clap::Args;
-use glare::report::sweep::{merge, run_sweep, RunOptions, Shard};
+use glare::report::sweep::{merge, points_to_run, run_sweep, RunOptions, Shard};
 use glare::study::sweep::Sweep;
 use std::path::PathBuf;
 
@@ -43,15 +43,17 @@ pub struct MergeArgs {
 pub fn run(args: SweepArgs) -> Result<()> {
     let sweep = Sweep::load(&args.file)?;
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
-    let plan = glare::study::plan::plan_sweep(&sweep, shard.map(|s| s.count))?;
-    if let Some(budget) = args.cost.max_seconds {
-        plan.check_budget(budget)?;
-    }
-    let (bar, tracker) = super::progress::start(args.cost.quiet, plan.estimated_total_s, "points");
     let options = RunOptions {
         shard,
         resume: args.resume,
     };
+    // the estimate of what this run still computes (its shard, less the points already done)
+    let todo = points_to_run(&sweep, &args.out, options)?;
+    let plan = glare::study::plan::plan_sweep_run(&sweep, &todo)?;
+    if let Some(budget) = args.cost.max_seconds {
+        plan.check_budget(budget)?;
+    }
+    let (bar, tracker) = super::progress::start(args.cost.quiet, plan.estimated_total_s, "points");
     let summary = run_sweep(&sweep, &args.out, options, &tracker)?;
     bar.finish_and_clear();
     if args.json {

@@ -133,6 +133,20 @@ fn write_sorted(path: &Path, lines: &BTreeMap<usize, String>) -> Result<()> {
     write_atomic(path, text.as_bytes())
 }
 
+/// The points a run of `sweep` into `dir` with `options` will compute: the shard's points,
+/// without those already in `dir/points.jsonl` when resuming (reads only; for the estimate a
+/// run prints first).
+pub fn points_to_run(sweep: &Sweep, dir: &Path, options: RunOptions) -> Result<Vec<usize>> {
+    let done = if options.resume {
+        read_points(&dir.join("points.jsonl"))?
+    } else {
+        BTreeMap::new()
+    };
+    Ok((0..sweep.points.len())
+        .filter(|i| options.shard.is_none_or(|s| s.contains(*i)) && !done.contains_key(i))
+        .collect())
+}
+
 /// Runs `sweep` into `dir`, counting the points still to compute to `progress` (one unit per point).
 pub fn run_sweep(
     sweep: &Sweep,

@@ -387,12 +387,29 @@ pub fn plan_file(path: Option<&std::path::Path>) -> Result<Plan> {
 
 /// The plan of a sweep (run as `shards` shards, each taking its share of the points).
 pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<Plan> {
+    let all: Vec<usize> = (0..sweep.points.len()).collect();
+    plan_sweep_points(sweep, &all, 1.0 / shards.unwrap_or(1).max(1) as f64)
+}
+
+/// The plan of the sweep points `indices` alone (what a shard or a resumed run still computes).
+pub fn plan_sweep_run(sweep: &super::sweep::Sweep, indices: &[usize]) -> Result<Plan> {
+    if let Some(&i) = indices.iter().find(|&&i| i >= sweep.points.len()) {
+        return Err(GlareError::invalid(
+            "sweep point",
+            i,
+            format!("an index below the sweep's {} points", sweep.points.len()),
+        ));
+    }
+    plan_sweep_points(sweep, indices, 1.0)
+}
+
+/// The plan of the points `indices`, the costs scaled by `share` (one shard's part of all).
+fn plan_sweep_points(sweep: &super::sweep::Sweep, indices: &[usize], share: f64) -> Result<Plan> {
     let threads = rayon::current_num_threads().max(1);
-    let n = sweep.points.len();
-    let share = 1.0 / shards.unwrap_or(1).max(1) as f64;
-    let thetas: Vec<f64> = sweep
-        .points
+    let n = indices.len();
+    let thetas: Vec<f64> = indices
         .iter()
+        .map(|&i| &sweep.points[i])
         .map(|p| {
             crate::geometry::LightPosition {
                 azimuth_deg: p.azimuth_deg,
@@ -407,9 +424,14 @@ pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<
         .fold((f64::INFINITY, f64::NEG_INFINITY), |a, t| {
             (a.0.min(*t), a.1.max(*t))
         });
-    let mut wavelengths: Vec<f64> = sweep.points.iter().map(|p| p.wavelength_nm).collect();
+    let mut wavelengths: Vec<f64> = indices
+        .iter()
+        .map(|&i| sweep.points[i].wavelength_nm)
+        .collect();
     wavelengths.sort_by(f64::total_cmp);
     wavelengths.dedup();
+    // no window when nothing is left to compute (a finished shard or resumed run)
+    let window = (n > 0).then_some(window);
     let mut steps = vec![PlanStep {
         name: "go_points".into(),
         model: "go".into(),
@@ -418,7 +440,7 @@ pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<
              and rainbow distances at each of {n} points"
         ),
         inputs: StepInputs {
-            window_deg: Some(window),
+            window_deg: window,
             wavelengths_nm: wavelengths.clone(),
             angles: Some(n),
             ..StepInputs::default()
@@ -441,7 +463,7 @@ pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<
         let (mut mie_s, mut image_s, mut debye_s) = (0.0, 0.0, 0.0);
         let (mut q_lo, mut q_hi) = (usize::MAX, 0usize);
         let (mut x_lo, mut x_hi) = (f64::INFINITY, 0.0f64);
-        for (i, &theta) in thetas.iter().enumerate() {
+        for (&i, &theta) in indices.iter().zip(&thetas) {
             let (x, m) = sweep.size(i)?;
             let scene = sweep.point_scene(i)?;
             let spec = wave_study(&scene, &scene.lights[0], None);
@@ -463,7 +485,7 @@ pub fn plan_sweep(sweep: &super::sweep::Sweep, shards: Option<usize>) -> Result<
         }
         let par = share / threads as f64;
         let inputs = StepInputs {
-            window_deg: Some(window),
+            window_deg: window,
             wavelengths_nm: wavelengths,
             x: Some(x_hi),
             quadrature_points: Some(q_hi),
