@@ -263,3 +263,58 @@ fn a_budget_below_the_estimate_refuses_before_any_work() {
         );
     }
 }
+
+#[test]
+fn mie_and_debye_amplitudes_tracked_in_chunks_equal_one_call() {
+    use glare::debye::{Component, DebyeCoefficients};
+    use glare::mie::{self, TermRule};
+    use glare::study::cost::{estimate_debye, estimate_mie};
+    // 9001 angles: above the 4096-angle chunk, so the sum is reported in several chunks
+    let angles: Vec<f64> = (0..=9000).map(|i| 0.02 * f64::from(i)).collect();
+    let m = Complex64::new(1.3317, 1e-8);
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    let tracked = mie::solve_tracked(500.0, m, &angles, TermRule::default(), &tracker).unwrap();
+    let calls = calls.into_inner().unwrap();
+    assert_eq!(check_calls(&calls), 9001);
+    assert!(
+        calls.iter().any(|&(d, _)| d > 0 && d < 9001),
+        "reported in chunks"
+    );
+    let plain = mie::solve(500.0, m, &angles, TermRule::default()).unwrap();
+    assert_eq!(plain.amplitudes.s1, tracked.amplitudes.s1);
+    assert_eq!(plain.amplitudes.s2, tracked.amplitudes.s2);
+    // backscatter (180° is in the last chunk) keeps its exact form
+    assert_eq!(tracked.amplitudes.s1[9000], -tracked.amplitudes.s2[9000]);
+
+    let c = DebyeCoefficients::new(500.0, m).unwrap();
+    let comps = [
+        Component::Order(0),
+        Component::Order(2),
+        Component::AllExcept(vec![0, 2]),
+    ];
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    let tracked = glare::debye::amplitudes_tracked(&c, &comps, &angles, &tracker).unwrap();
+    assert_eq!(check_calls(&calls.into_inner().unwrap()), 9001);
+    let plain = glare::debye::amplitudes(&c, &comps, &angles).unwrap();
+    assert_eq!(plain.s1(), tracked.s1());
+    assert_eq!(plain.s2(), tracked.s2());
+
+    // the estimates grow with the work and refuse a smaller budget
+    let small = estimate_mie(1e4, 181, TermRule::default()).unwrap();
+    let large = estimate_mie(1e6, 180_001, TermRule::default()).unwrap();
+    assert!(large.estimated_s > 1e3 * small.estimated_s);
+    assert!(
+        estimate_mie(1e4, 181, TermRule::Fixed(40_000))
+            .unwrap()
+            .estimated_s
+            > small.estimated_s
+    );
+    refuses(&large, "fewer --angles");
+    let few = estimate_debye(1e5, &[0, 1], false, 1801).unwrap();
+    let many = estimate_debye(1e5, &(0..=20).collect::<Vec<_>>(), true, 1801).unwrap();
+    assert!(many.estimated_s > 2.0 * few.estimated_s);
+    refuses(&many, "fewer --orders");
+    assert!(estimate_mie(-1.0, 10, TermRule::default()).is_err());
+}

@@ -1,6 +1,6 @@
 //! `glare debye`: Debye-series orders p of the Mie amplitudes S1, S2 of one sphere.
 
-use super::common::{parse_angles, print_json, SphereArgs, Timer};
+use super::common::{parse_angles, print_json, CostArgs, SphereArgs, Timer};
 use anyhow::Result;
 use clap::Args;
 use glare::debye::MAX_ORDER;
@@ -25,6 +25,8 @@ pub struct DebyeArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: DebyeArgs) -> Result<()> {
@@ -32,7 +34,13 @@ pub fn run(args: DebyeArgs) -> Result<()> {
     let orders = text::orders("orders", &args.orders, MAX_ORDER)?;
     let angles = parse_angles("angles", &args.angles)?;
     let sphere = args.sphere.resolve()?;
-    let mut report = DebyeReport::compute(&sphere, &orders, &angles, args.split_p0)?;
+    let estimate =
+        glare::study::cost::estimate_debye(sphere.x, &orders, args.split_p0, angles.len())?;
+    let estimated_s = estimate.checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "angles");
+    let mut report =
+        DebyeReport::compute_tracked(&sphere, &orders, &angles, args.split_p0, &tracker)?;
+    bar.finish_and_clear();
     report.elapsed_s = timer.elapsed_s();
     if args.json {
         return print_json(&report::json_value(&report, "debye")?);

@@ -1,6 +1,6 @@
 //! `glare mie`: Lorenz–Mie coefficients, efficiencies and amplitudes S1, S2 of one sphere.
 
-use super::common::{parse_angles, print_json, write_atomic, SphereArgs, Timer};
+use super::common::{parse_angles, print_json, write_atomic, CostArgs, SphereArgs, Timer};
 use anyhow::Result;
 use clap::Args;
 use glare::mie;
@@ -34,6 +34,8 @@ pub struct MieArgs {
     /// Plot log |S1|², |S2|² against θ (.png or .svg).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub cost: CostArgs,
 }
 
 pub fn run(args: MieArgs) -> Result<()> {
@@ -41,7 +43,11 @@ pub fn run(args: MieArgs) -> Result<()> {
     let sphere = args.sphere.resolve()?;
     let angles = parse_angles("angles", &args.angles)?;
     let rule = term_rule(args.terms, args.tolerance, args.wiscombe);
-    let sol = mie::solve(sphere.x, sphere.m, &angles, rule)?;
+    let estimate = glare::study::cost::estimate_mie(sphere.x, angles.len(), rule)?;
+    let estimated_s = estimate.checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "angles");
+    let sol = mie::solve_tracked(sphere.x, sphere.m, &angles, rule, &tracker)?;
+    bar.finish_and_clear();
     if let Some(path) = &args.csv {
         write_atomic(path, mie_report::csv(&sol)?.as_bytes())?;
     }

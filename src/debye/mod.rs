@@ -336,6 +336,36 @@ pub fn amplitudes(
     })
 }
 
+/// [`amplitudes`] in consecutive chunks of angles, each reported to `progress` (one unit per
+/// angle); every angle is summed on its own, so the result equals one call.
+pub fn amplitudes_tracked(
+    coefficients: &DebyeCoefficients,
+    components: &[Component],
+    angles_deg: &[f64],
+    progress: &dyn crate::progress::Progress,
+) -> Result<ComponentAmplitudes> {
+    check_components(components)?;
+    mie::check_angles(angles_deg)?;
+    progress.add_work(angles_deg.len() as u64);
+    let chunk = crate::progress::chunk_len(angles_deg.len(), 64, crate::mie::PROGRESS_MIN_ANGLES);
+    let k = components.len();
+    let (mut s1, mut s2) = (vec![Vec::new(); k], vec![Vec::new(); k]);
+    for part in angles_deg.chunks(chunk) {
+        let (a, b) = amplitudes(coefficients, components, part)?.into_rows();
+        for (j, (a, b)) in a.into_iter().zip(b).enumerate() {
+            s1[j].extend(a);
+            s2[j].extend(b);
+        }
+        progress.work_done(part.len() as u64);
+    }
+    Ok(ComponentAmplitudes {
+        angles_deg: angles_deg.to_vec(),
+        components: components.to_vec(),
+        s1,
+        s2,
+    })
+}
+
 /// Which SIMD version of the shared amplitude kernel runs on this CPU
 /// ("avx512", "avx2" or "portable"; see [`crate::simd`]).
 pub fn simd_kernel_name() -> &'static str {

@@ -179,11 +179,51 @@ pub struct MieSolution {
 
 /// Solves one sphere: coefficients by `rule`, efficiencies, S1, S2 at `angles_deg`.
 pub fn solve(x: f64, m: Complex64, angles_deg: &[f64], rule: TermRule) -> Result<MieSolution> {
+    solve_tracked(x, m, angles_deg, rule, &crate::progress::Silent)
+}
+
+/// Angles per chunk of a tracked amplitude sum: below it one call (chunks would only add
+/// overhead); a longer list is split into about [`PROGRESS_PARTS`] chunks.
+pub const PROGRESS_MIN_ANGLES: usize = 4096;
+const PROGRESS_PARTS: usize = 64;
+
+/// [`amplitudes`] in consecutive chunks, each reported to `progress` (one unit per angle);
+/// every angle is summed on its own, so the result equals one call.
+pub fn amplitudes_tracked(
+    c: &Coefficients,
+    angles_deg: &[f64],
+    progress: &dyn crate::progress::Progress,
+) -> Result<Amplitudes> {
+    check_angles(angles_deg)?;
+    progress.add_work(angles_deg.len() as u64);
+    let chunk = crate::progress::chunk_len(angles_deg.len(), PROGRESS_PARTS, PROGRESS_MIN_ANGLES);
+    let mut out = Amplitudes {
+        angles_deg: angles_deg.to_vec(),
+        s1: Vec::with_capacity(angles_deg.len()),
+        s2: Vec::with_capacity(angles_deg.len()),
+    };
+    for part in angles_deg.chunks(chunk) {
+        let a = amplitudes(c, part)?;
+        out.s1.extend(a.s1);
+        out.s2.extend(a.s2);
+        progress.work_done(part.len() as u64);
+    }
+    Ok(out)
+}
+
+/// [`solve`] reporting the amplitude evaluations (one unit per angle) to `progress`.
+pub fn solve_tracked(
+    x: f64,
+    m: Complex64,
+    angles_deg: &[f64],
+    rule: TermRule,
+    progress: &dyn crate::progress::Progress,
+) -> Result<MieSolution> {
     check_domain(x, m)?;
     check_angles(angles_deg)?;
     let c = coefficients(x, m, rule)?;
     let eff = efficiencies(&c);
-    let amp = amplitudes(&c, angles_deg)?;
+    let amp = amplitudes_tracked(&c, angles_deg, progress)?;
     let error_estimate = relative_error_estimate(&c, &amp);
     Ok(MieSolution {
         coefficients: c,

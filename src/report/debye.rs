@@ -82,6 +82,23 @@ impl DebyeReport {
         angles_deg: &[f64],
         split_p0: bool,
     ) -> Result<Self> {
+        Self::compute_tracked(
+            sphere,
+            orders,
+            angles_deg,
+            split_p0,
+            &crate::progress::Silent,
+        )
+    }
+
+    /// [`DebyeReport::compute`] reporting the amplitude evaluations (one unit per angle).
+    pub fn compute_tracked(
+        sphere: &Sphere,
+        orders: &[usize],
+        angles_deg: &[f64],
+        split_p0: bool,
+        progress: &dyn crate::progress::Progress,
+    ) -> Result<Self> {
         let coefficients = DebyeCoefficients::new(sphere.x, sphere.m)?;
         let mut components: Vec<Component> = orders.iter().map(|&p| Component::Order(p)).collect();
         components.push(Component::AllExcept(orders.to_vec()));
@@ -89,7 +106,7 @@ impl DebyeReport {
             components.push(Component::Diffraction);
             components.push(Component::ExternalReflection);
         }
-        let amp = debye::amplitudes(&coefficients, &components, angles_deg)?;
+        let amp = debye::amplitudes_tracked(&coefficients, &components, angles_deg, progress)?;
         let pair = |k: usize| AmplitudePair::new(&amp.s1()[k], &amp.s2()[k]);
         let k_rem = orders.len();
         let terms = coefficients.terms();

@@ -100,3 +100,52 @@ pub fn estimate_study(study: &StudyFile) -> Result<CostEstimate> {
         ],
     })
 }
+
+/// What `glare mie` costs: the coefficients (`rule`'s terms, Wiscombe's N unless fixed) and the
+/// amplitude sums at `angles` angles, spread over the kernel's threads.
+pub fn estimate_mie(x: f64, angles: usize, rule: crate::mie::TermRule) -> Result<CostEstimate> {
+    crate::error::require_positive("x", x)?;
+    let terms = match rule {
+        crate::mie::TermRule::Fixed(n) => n,
+        _ => crate::mie::wiscombe_terms(x),
+    };
+    let threads = rayon::current_num_threads().max(1) as f64;
+    Ok(CostEstimate {
+        estimated_s: COSTS.series_seconds(Model::Mie, terms, angles, threads),
+        basis: format!("{terms} terms at {angles} angles; hierarchy::COSTS on {threads} threads"),
+        cheaper: vec![
+            "fewer --angles (a coarser step or a narrower range)".into(),
+            "a smaller x".into(),
+        ],
+    })
+}
+
+/// What `glare debye` costs: the Mie and Debye coefficients and one component sum per listed
+/// order, the remainder and (with `split_p0`) the two halves of p = 0, at `angles` angles.
+pub fn estimate_debye(
+    x: f64,
+    orders: &[usize],
+    split_p0: bool,
+    angles: usize,
+) -> Result<CostEstimate> {
+    crate::error::require_positive("x", x)?;
+    let components = orders.len() + 1 + if split_p0 { 2 } else { 0 };
+    let terms = crate::mie::wiscombe_terms(x);
+    let threads = rayon::current_num_threads().max(1) as f64;
+    let per_component = COSTS.series_seconds(Model::DebyeOrder, terms, angles, threads)
+        - COSTS.series_seconds(Model::DebyeOrder, terms, 0, threads);
+    Ok(CostEstimate {
+        estimated_s: COSTS.series_seconds(Model::Mie, terms, 0, threads)
+            + COSTS.series_seconds(Model::DebyeOrder, terms, 0, threads)
+            + components as f64 * per_component,
+        basis: format!(
+            "{components} components × {angles} angles × {terms} terms; hierarchy::COSTS on \
+             {threads} threads"
+        ),
+        cheaper: vec![
+            "fewer --orders (the remainder holds the rest)".into(),
+            "fewer --angles".into(),
+            "a smaller x".into(),
+        ],
+    })
+}
