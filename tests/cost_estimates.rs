@@ -318,3 +318,43 @@ fn mie_and_debye_amplitudes_tracked_in_chunks_equal_one_call() {
     refuses(&many, "fewer --orders");
     assert!(estimate_mie(-1.0, 10, TermRule::default()).is_err());
 }
+
+#[test]
+fn the_orders_map_is_tracked_per_angle_and_estimated() {
+    use glare::go::GoOptions;
+    use glare::study::orders::OrdersOverRange;
+    let thetas: Vec<f64> = (0..=720).map(|i| 0.25 * f64::from(i)).collect();
+    let options = GoOptions::default();
+    let calls = Mutex::new(Vec::new());
+    let tracker = Tracker::new(|d, t| calls.lock().unwrap().push((d, t)));
+    let tracked = OrdersOverRange::compute_tracked(1.3317, &thetas, &options, &tracker).unwrap();
+    assert_eq!(check_calls(&calls.into_inner().unwrap()), 721);
+    let plain = OrdersOverRange::compute(1.3317, &thetas, &options).unwrap();
+    assert_eq!(
+        serde_json::to_value(&plain).unwrap(),
+        serde_json::to_value(&tracked).unwrap()
+    );
+    let table = OrdersOverRange::estimate(180_001, false);
+    let json = OrdersOverRange::estimate(180_001, true);
+    assert!(json.estimated_s > table.estimated_s && table.estimated_s > 0.0);
+    refuses(&json, "coarser --theta-range step");
+}
+
+#[test]
+fn a_budget_is_refused_where_it_cannot_apply() {
+    let err = common::fails_with_2(&[
+        "orders",
+        "--theta",
+        "95",
+        "--wavelength",
+        "632",
+        "--model",
+        "auto",
+        "--max-seconds",
+        "3",
+    ]);
+    assert!(
+        err.contains("max-seconds") && err.contains("--theta-range"),
+        "{err}"
+    );
+}

@@ -30,7 +30,7 @@ pub struct ImageArgs {
     #[arg(long, default_value = glare::glare::DEFAULT_W_RANGE, allow_hyphen_values = true)]
     pub w_range: String,
     /// Quadrature tolerance: intensity error relative to the image's peak.
-    #[arg(long, default_value_t = 1e-6)]
+    #[arg(long, default_value_t = glare::glare::DEFAULT_IMAGE_TOLERANCE)]
     pub tolerance: f64,
     #[command(flatten)]
     pub spectral: SpectrumArgs,
@@ -40,12 +40,12 @@ pub struct ImageArgs {
     #[arg(long)]
     pub orders: Option<String>,
     /// Ignore image maxima below this fraction of the largest.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = glare::glare::REPORTED_PEAK_FLOOR)]
     pub peak_floor: f64,
     /// Report only the highest maximum within this distance in w (merges the aperture's
     /// sidelobes, spaced π/(x·b/l), and the ripple of a spot into one peak; 0 = every local
     /// maximum).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = glare::glare::IMAGE_PEAK_SEPARATION)]
     pub peak_separation: f64,
     /// Print one JSON object instead of the table.
     #[arg(long)]

@@ -24,10 +24,10 @@ pub struct OrdersArgs {
     #[command(flatten)]
     pub go: GoIndexArgs,
     /// Relative intensity (unpolarized, over the brightest point) from which a point is visible.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = GoOptions::default().threshold)]
     pub threshold: f64,
     /// Degrees from a rainbow or from 0°/180° inside which GO intensity is flagged divergent.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = GoOptions::default().divergence_tolerance_deg)]
     pub divergence_tolerance: f64,
     /// Write the orders map (w against θ) to this .png or .svg file (with --theta-range).
     #[arg(long)]
@@ -62,12 +62,21 @@ pub struct OrdersArgs {
     /// Relative error tolerance for --model auto.
     #[arg(long, default_value_t = 1e-2)]
     pub tolerance: f64,
-    /// --max-seconds and --quiet for the wave answer (--wave).
+    /// --max-seconds and --quiet for the wave answer (--wave) and the map (--theta-range).
     #[command(flatten)]
     pub cost: common::CostArgs,
 }
 
 pub fn run(args: OrdersArgs) -> Result<()> {
+    if let (Some(model), Some(budget)) = (&args.model, args.cost.max_seconds) {
+        bail!(GlareError::invalid(
+            "max-seconds",
+            budget,
+            format!(
+                "--max-seconds with --wave or --theta-range (--model {model} answers one angle)"
+            )
+        ));
+    }
     if args.model.is_some() {
         return super::orders_model::run(&args);
     }
@@ -115,9 +124,17 @@ fn over_range(
              --contact-angle or --plot-uv (give one light with --theta)"
         ));
     }
-    let (start, stop, step, thetas) =
-        limits::angle_range("theta-range", range, 0.25, limits::MAX_MAP_POINTS)?;
-    let result = OrdersOverRange::compute(m, &thetas, options)?;
+    let (start, stop, step, thetas) = limits::angle_range(
+        "theta-range",
+        range,
+        lib::RANGE_STEP_DEG,
+        limits::MAX_MAP_POINTS,
+    )?;
+    let estimated_s =
+        OrdersOverRange::estimate(thetas.len(), args.json).checked(args.cost.max_seconds)?;
+    let (bar, tracker) = super::progress::start(args.cost.quiet, estimated_s, "angles");
+    let result = OrdersOverRange::compute_tracked(m, &thetas, options, &tracker)?;
+    bar.finish_and_clear();
     let plot = args.plot.as_ref().map(|p| p.display().to_string());
     if let Some(path) = &args.plot {
         let points = result.angle_points();

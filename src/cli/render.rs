@@ -41,22 +41,22 @@ pub struct RenderArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub elevation_deg: Option<String>,
     /// Noise seed (frames are identical for the same seed).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = RenderSettings::default().seed)]
     pub seed: u64,
     /// Clear background as a fraction of full well in the backlight's brightest channel.
-    #[arg(long, default_value_t = 0.45)]
+    #[arg(long, default_value_t = RenderSettings::default().backlight_level)]
     pub exposure: f64,
     /// Irradiance of the lateral lights relative to the backlight: V or NAME=V,…
-    #[arg(long, default_value = "4")]
+    #[arg(long, default_value_t = RenderSettings::default().lateral_irradiance.to_string())]
     pub irradiance: String,
     /// Full well, electrons.
-    #[arg(long, default_value_t = 16000.0)]
+    #[arg(long, default_value_t = SensorModel::default().full_well_e)]
     pub full_well_e: f64,
     /// Read noise, electrons rms.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = SensorModel::default().read_noise_e)]
     pub read_noise_e: f64,
     /// ADC bits (stored scaled to 16 bits).
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = SensorModel::default().adc_bits)]
     pub adc_bits: u32,
     /// No shot or read noise (the expected signal, quantised).
     #[arg(long)]
@@ -82,15 +82,13 @@ pub fn run(args: RenderArgs) -> Result<()> {
         elevation_deg: args.elevation_deg.as_deref(),
     };
     let schedule = Schedule::parse(args.frames, &text)?;
-    let noise = !args.no_noise;
     let mut settings = RenderSettings {
-        sensor: SensorModel {
-            full_well_e: args.full_well_e,
-            read_noise_e: if noise { args.read_noise_e } else { 0.0 },
-            adc_bits: args.adc_bits,
-            black_level: 0.0,
-            shot_noise: noise,
-        },
+        sensor: SensorModel::camera(
+            args.full_well_e,
+            args.read_noise_e,
+            args.adc_bits,
+            !args.no_noise,
+        ),
         backlight_level: args.exposure,
         seed: args.seed,
         ..RenderSettings::default()

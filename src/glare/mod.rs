@@ -28,7 +28,7 @@ mod sources;
 
 pub use peaks::{
     attribute_peaks, find_peaks, OrderPeak, Peak, PeakCriteria, ATTRIBUTION_FRACTION,
-    DEFAULT_PEAK_FLOOR,
+    DEFAULT_PEAK_FLOOR, IMAGE_PEAK_SEPARATION, REPORTED_PEAK_FLOOR, STUDY_PEAK_SEPARATION,
 };
 pub use sources::{DebyeAmplitudes, DebyeComponentView, DebyeComponents, MieAmplitudes};
 
@@ -195,6 +195,9 @@ impl Lens {
 /// Largest |w| accepted (the droplet's projection spans −1 … 1).
 pub const MAX_ABS_W: f64 = 1000.0;
 
+/// Default quadrature tolerance of an image: intensity error relative to its peak.
+pub const DEFAULT_IMAGE_TOLERANCE: f64 = 1e-6;
+
 /// The default w grid as the CLI's `--w-range` text (start:stop:step of [`default_w_grid`]).
 pub const DEFAULT_W_RANGE: &str = "-1.2:1.2:0.0024";
 
@@ -239,7 +242,7 @@ impl ImageSetup {
             theta0_deg,
             lens,
             w: default_w_grid(),
-            tolerance: 1e-6,
+            tolerance: DEFAULT_IMAGE_TOLERANCE,
             panel_order: 32,
             max_evaluations: 1_000_000,
             fixed_panels: None,

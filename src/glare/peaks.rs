@@ -8,6 +8,14 @@ use crate::error::{GlareError, Result};
 /// [`PeakCriteria::min_separation`] merges them into their spot.
 pub const DEFAULT_PEAK_FLOOR: f64 = 1e-4;
 
+/// The floor of the peaks `glare image` and study files report: 1e-3 of the largest maximum
+/// (the paper's glare spots are the bright ones; the weakest orders stay in the per-order images).
+pub const REPORTED_PEAK_FLOOR: f64 = 1e-3;
+/// `glare image`'s merge distance in w: one peak per spot, its sidelobes and ripple merged.
+pub const IMAGE_PEAK_SEPARATION: f64 = 0.05;
+/// The finer merge distance study files (the figure panels) were made with.
+pub const STUDY_PEAK_SEPARATION: f64 = 0.02;
+
 /// Which local maxima count as peaks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeakCriteria {

@@ -214,6 +214,18 @@ impl Default for SensorModel {
 }
 
 impl SensorModel {
+    /// A camera with black level 0; without `noise` it records the expected signal, quantised
+    /// (no shot noise and no read noise).
+    pub fn camera(full_well_e: f64, read_noise_e: f64, adc_bits: u32, noise: bool) -> Self {
+        SensorModel {
+            full_well_e,
+            read_noise_e: if noise { read_noise_e } else { 0.0 },
+            adc_bits,
+            black_level: 0.0,
+            shot_noise: noise,
+        }
+    }
+
     pub fn validate(&self) -> crate::Result<()> {
         use crate::error::{require_in_range, require_positive};
         require_positive("sensor.full_well_e", self.full_well_e)?;
@@ -282,6 +294,23 @@ impl SensorModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_camera_without_noise_has_neither_shot_nor_read_noise() {
+        let d = SensorModel::default();
+        let noisy = SensorModel::camera(d.full_well_e, d.read_noise_e, d.adc_bits, true);
+        assert_eq!(
+            (
+                noisy.full_well_e,
+                noisy.read_noise_e,
+                noisy.adc_bits,
+                noisy.shot_noise
+            ),
+            (d.full_well_e, d.read_noise_e, d.adc_bits, d.shot_noise)
+        );
+        let quiet = SensorModel::camera(16_000.0, 20.0, 12, false);
+        assert_eq!((quiet.read_noise_e, quiet.shot_noise), (0.0, false));
+    }
 
     fn moments(samples: &[f64]) -> (f64, f64) {
         let n = samples.len() as f64;

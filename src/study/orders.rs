@@ -77,11 +77,34 @@ pub fn go_over_angles(
     thetas: &[f64],
     options: &GoOptions,
 ) -> Result<Vec<AngleGlarePoints>> {
+    go_over_angles_tracked(m, thetas, options, &crate::progress::Silent)
+}
+
+/// [`go_over_angles`] reporting each finished angle (one unit) to `progress`.
+pub fn go_over_angles_tracked(
+    m: f64,
+    thetas: &[f64],
+    options: &GoOptions,
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<AngleGlarePoints>> {
+    progress.add_work(thetas.len() as u64);
     thetas
         .par_iter()
-        .map(|&t| Ok(AngleGlarePoints::new(t, go::glare_points(m, t, options)?)))
+        .map(|&t| {
+            let points = AngleGlarePoints::new(t, go::glare_points(m, t, options)?);
+            progress.work_done(1);
+            Ok(points)
+        })
         .collect()
 }
+
+/// Default step of `glare orders --theta-range START:STOP`, degrees.
+pub const RANGE_STEP_DEG: f64 = 0.25;
+
+/// Seconds per angle of writing the `--theta-range --json` answer (serialising ~10 glare
+/// points per angle), measured with `glare orders --theta-range 0:180:0.01 --json` on an
+/// Intel Xeon @ 2.00 GHz, 2 cores (3.7 s for 18 001 angles against 1.3 s for the table).
+pub const RANGE_JSON_S_PER_ANGLE: f64 = 1.3e-4;
 
 /// The GO answer over a range of angles, as `glare orders --theta-range` reports it.
 #[derive(Debug, Clone, Serialize)]
@@ -103,7 +126,35 @@ pub struct GlarePointsAt {
 impl OrdersOverRange {
     /// GO at every angle of `thetas` plus the rainbows of orders up to `options.pmax`.
     pub fn compute(m: f64, thetas: &[f64], options: &GoOptions) -> Result<OrdersOverRange> {
-        let results = go_over_angles(m, thetas, options)?
+        Self::compute_tracked(m, thetas, options, &crate::progress::Silent)
+    }
+
+    /// What the answer at `angles` angles costs: the GO search at each (all orders up to pmax =
+    /// 10, [`super::plan::GO_CALL_S`]) and, with `json`, writing it.
+    pub fn estimate(angles: usize, json: bool) -> super::cost::CostEstimate {
+        let output = if json { RANGE_JSON_S_PER_ANGLE } else { 0.0 };
+        super::cost::CostEstimate {
+            estimated_s: angles as f64 * (super::plan::GO_CALL_S + output),
+            basis: format!(
+                "GO glare points at {angles} angles{}",
+                if json { ", as JSON" } else { "" }
+            ),
+            cheaper: vec![
+                "a coarser --theta-range step".into(),
+                "a narrower range".into(),
+                "the table or --plot instead of --json".into(),
+            ],
+        }
+    }
+
+    /// [`OrdersOverRange::compute`] reporting each finished angle to `progress`.
+    pub fn compute_tracked(
+        m: f64,
+        thetas: &[f64],
+        options: &GoOptions,
+        progress: &dyn crate::progress::Progress,
+    ) -> Result<OrdersOverRange> {
+        let results = go_over_angles_tracked(m, thetas, options, progress)?
             .into_iter()
             .map(|a| GlarePointsAt {
                 theta_deg: a.theta_deg,

@@ -156,13 +156,13 @@ fn default_attribution_orders() -> Vec<usize> {
     (0..=7).collect()
 }
 fn default_tolerance() -> f64 {
-    1e-6
+    crate::glare::DEFAULT_IMAGE_TOLERANCE
 }
 fn default_peak_floor() -> f64 {
-    1e-3
+    crate::glare::REPORTED_PEAK_FLOOR
 }
 fn default_peak_separation() -> f64 {
-    0.02
+    crate::glare::STUDY_PEAK_SEPARATION
 }
 fn default_visibility() -> f64 {
     1e-3
