@@ -2,7 +2,7 @@
 //! run, versus quadrature points, Debye orders and wavelength samples of an LED spectrum, each
 //! with its run time (computed in `glare::study::convergence`).
 
-use super::common::{print_json, write_atomic, CostArgs, MediumArgs, Timer};
+use super::common::{print_json, write_atomic, CostArgs, DropLensArgs, MediumArgs, Timer};
 use anyhow::Result;
 use clap::Args;
 use glare::scene::paper;
@@ -16,17 +16,13 @@ pub struct ConvergenceImageArgs {
     /// Scattering angle θ0 of the light, degrees.
     #[arg(long, default_value_t = paper::AZIMUTH_DEG)]
     pub theta: f64,
-    /// Droplet diameter in mm.
-    #[arg(long, default_value_t = paper::DIAMETER_MM)]
-    pub diameter_mm: f64,
     /// Vacuum wavelength in nm (the LED peak for the spectral sweep).
     #[arg(long, default_value_t = paper::RED_PEAK_NM)]
     pub wavelength: f64,
     #[command(flatten)]
     pub medium: MediumArgs,
-    /// Lens half-aperture angle b/l in degrees.
-    #[arg(long, default_value_t = paper::HALF_APERTURE_DEG)]
-    pub half_aperture_deg: f64,
+    #[command(flatten)]
+    pub drop: DropLensArgs,
     /// Image coordinates w as start:stop:step.
     #[arg(long, default_value = glare::glare::DEFAULT_W_RANGE, allow_hyphen_values = true)]
     pub w_range: String,
@@ -58,12 +54,12 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         lib::led_spectrum(args.spectrum.as_deref(), args.wavelength, args.fwhm)?;
     let request = ImageConvergenceRequest {
         theta_deg: args.theta,
-        diameter_mm: args.diameter_mm,
+        diameter_mm: args.drop.diameter_mm,
         wavelength_nm: args.wavelength,
         medium: args.medium.medium.clone(),
         surrounding: args.medium.surrounding.clone(),
         temperature_c: args.medium.temperature,
-        half_aperture_deg: args.half_aperture_deg,
+        half_aperture_deg: args.drop.half_aperture_deg,
         w: parse_w_range(&args.w_range)?,
         max_order: args.max_order,
         spectrum,
@@ -77,11 +73,12 @@ pub fn run(args: ConvergenceImageArgs) -> Result<()> {
         &result,
         request.w.len(),
         &args.w_range,
-        args.diameter_mm,
+        args.drop.diameter_mm,
         &spectrum_text,
     );
     if let Some(path) = &args.plot {
-        let figs = report::convergence::image_figures(&result, args.diameter_mm, args.wavelength);
+        let figs =
+            report::convergence::image_figures(&result, args.drop.diameter_mm, args.wavelength);
         let bytes = plot::render_grid(&figs, 2, (1500, 1100), plot::format_from_path(path)?)?;
         write_atomic(path, &bytes)?;
     }

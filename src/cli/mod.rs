@@ -1,6 +1,7 @@
 //! Subcommands of the `glare` binary. Each file parses its arguments, calls the library and
 //! presents the result (table or `--json`); none of them computes physics.
 
+pub mod args;
 pub mod bench;
 pub mod calibrate;
 pub mod common;

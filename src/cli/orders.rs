@@ -39,12 +39,9 @@ pub struct OrdersArgs {
     /// Debye order p ≤ pmax through the lens (paper Eq. 4), orders ranked by their image peak.
     #[arg(long)]
     pub wave: bool,
-    /// Droplet diameter in mm for --wave.
-    #[arg(long, default_value_t = glare::scene::paper::DIAMETER_MM)]
-    pub diameter_mm: f64,
-    /// Lens half-aperture angle b/l in degrees for --wave.
-    #[arg(long, default_value_t = glare::scene::paper::HALF_APERTURE_DEG)]
-    pub half_aperture_deg: f64,
+    /// The drop and lens of --wave (and --model's drop).
+    #[command(flatten)]
+    pub drop: common::DropLensArgs,
     /// Elevation and side of the light (with --theta, its azimuth).
     #[command(flatten)]
     pub light: LightArgs,

@@ -39,8 +39,8 @@ pub fn run(
         )),
         (true, Some(wavelength_nm)) => Some(WaveQuery {
             wavelength_nm,
-            diameter_mm: args.diameter_mm,
-            half_aperture_deg: args.half_aperture_deg,
+            diameter_mm: args.drop.diameter_mm,
+            half_aperture_deg: args.drop.half_aperture_deg,
             medium: args.go.medium.medium.clone(),
             surrounding: args.go.medium.surrounding.clone(),
             temperature_c: args.go.medium.temperature,

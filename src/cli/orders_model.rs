@@ -40,7 +40,7 @@ pub fn run(args: &OrdersArgs) -> Result<()> {
         ));
     };
     let drop = DropQuery {
-        diameter_mm: args.diameter_mm,
+        diameter_mm: args.drop.diameter_mm,
         wavelength_nm: wavelength,
         index: args.go.index,
         media: args.go.medium.media(),
