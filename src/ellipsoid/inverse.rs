@@ -115,6 +115,27 @@ pub struct InverseResult {
     pub model: String,
 }
 
+impl InverseResult {
+    /// The text of `glare ellipsoid inverse`: the statement, then one line per solution.
+    pub fn table(&self) -> String {
+        use std::fmt::Write;
+        let mut out = format!("{}\n", self.statement);
+        for s in &self.solutions {
+            let _ = writeln!(
+                out,
+                "  A = {:.6} ± {:.2e}  φ = {:8.4}° ± {:.2e}°  residual {:.2e} px  fits: {}",
+                s.aspect,
+                s.uncertainty.aspect,
+                s.rotation_deg,
+                s.uncertainty.rotation_deg,
+                s.residual_px,
+                s.fits
+            );
+        }
+        out
+    }
+}
+
 /// The inverse for one rig, with its forward table computed once (reuse it for many frames).
 pub struct InverseSolver {
     rig: EllipsoidRig,

@@ -81,8 +81,9 @@ pub use study::{
     PAPER_ASPECTS, PAPER_ROTATIONS_DEG,
 };
 pub use sweep::{
-    sweep, sweep_figures, sweep_tracked, SweepCurve, SweepEstimate, SweepLight, SweepResult,
-    CHECKED_FORWARD_S, MAX_SWEEP_POINTS, SWEEP_POINT_BASE_S, SWEEP_POINT_LIGHT_S,
+    sweep, sweep_figures, sweep_tracked, write_sweep_data, write_sweep_plot, SweepCurve,
+    SweepEstimate, SweepLight, SweepResult, CHECKED_FORWARD_S, MAX_SWEEP_POINTS,
+    SWEEP_POINT_BASE_S, SWEEP_POINT_LIGHT_S,
 };
 pub use transmit::{refract, solve_transmission, transmission_cross_section, Transmission};
 

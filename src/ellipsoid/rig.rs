@@ -218,6 +218,44 @@ impl ForwardResult {
     pub fn point(&self, light: &str) -> Option<&GlarePoint> {
         self.glare_points.iter().find(|g| g.light == light)
     }
+
+    /// The text table of `glare ellipsoid forward`: the shape and contour, one line per glare
+    /// point and one per rejected light.
+    pub fn table(&self) -> String {
+        use std::fmt::Write;
+        let (e, c) = (&self.ellipsoid, &self.contour);
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "ellipsoid A = {}, φ = {}°, f3 = {:.4} mm; contour axis u = {:.4} px, {:.2} × {:.2} px",
+            e.aspect, e.rotation_deg, e.vertical_half_axis_mm, c.axis_u_px, c.width_px, c.height_px
+        );
+        out.push_str(
+            "light    p   sensor u, v (px)      Δ (px)   height (px)  incidence  dσ/dΩ (mm²/sr)\n",
+        );
+        for g in &self.glare_points {
+            let _ = writeln!(
+                out,
+                "{:<8} {}  {:>9.3} {:>9.3}  {:>9.3}  {:>9.3}   {:>7.3}°   {:.4}",
+                g.light,
+                g.order,
+                g.sensor_px[0],
+                g.sensor_px[1],
+                g.delta_px,
+                g.height_px,
+                g.incidence_deg,
+                g.cross_section_mm2_per_sr
+            );
+        }
+        for r in &self.rejected {
+            let _ = writeln!(
+                out,
+                "{:<8} {}  no glare point ({:?}): {}",
+                r.light, r.order, r.reason, r.detail
+            );
+        }
+        out
+    }
 }
 
 fn arr3(v: &Vec3) -> [f64; 3] {

@@ -39,6 +39,52 @@ pub struct SweepResult {
     pub model: String,
 }
 
+impl SweepResult {
+    /// The text of `glare ellipsoid sweep`: per light its order, max |Δ| and missing points.
+    pub fn table(&self) -> String {
+        use std::fmt::Write;
+        let mut out = String::new();
+        for light in &self.lights {
+            let _ = writeln!(
+                out,
+                "{:<8} p = {}: max |Δ| = {:.3} px over {} A × {} φ ({} without a glare point)",
+                light.name,
+                light.order,
+                light.max_abs_delta_px,
+                self.aspects.len(),
+                self.rotations_deg.len(),
+                light.missing
+            );
+        }
+        out
+    }
+}
+
+/// Writes the sweep's plot (PNG or SVG by the extension), one panel per light
+/// ([`sweep_figures`]), through a temporary and a rename.
+pub fn write_sweep_plot(
+    path: &std::path::Path,
+    result: &SweepResult,
+    normalised: bool,
+    lights: &[String],
+) -> Result<()> {
+    let format = crate::plot::format_from_path(path)?;
+    let figures = sweep_figures(result, normalised, lights)?;
+    let size = (1400, 520 * figures.len() as u32);
+    let bytes = crate::plot::render_grid(&figures, 1, size, format)?;
+    crate::report::write_atomic(path, &bytes)
+}
+
+/// Writes the sweep's JSON (`--data`) through a temporary and a rename; refuses a non-finite
+/// value (serde_json would write it as null). Keys in the struct's order, as before.
+pub fn write_sweep_data(path: &std::path::Path, result: &SweepResult) -> Result<()> {
+    crate::report::require_finite(result, "ellipsoid sweep data")?;
+    let mut bytes = serde_json::to_vec_pretty(result)
+        .map_err(|e| GlareError::serialize("ellipsoid sweep data", e))?;
+    bytes.push(b'\n');
+    crate::report::write_atomic(path, &bytes)
+}
+
 /// At most this many forward solutions per sweep.
 pub const MAX_SWEEP_POINTS: usize = 2_000_000;
 

@@ -35,36 +35,6 @@ pub fn forward(args: ForwardArgs) -> Result<()> {
     if args.rig.json {
         return emit(&timed);
     }
-    let f = &timed.result;
-    let e = &f.ellipsoid;
-    println!(
-        "ellipsoid A = {}, φ = {}°, f3 = {:.4} mm; contour axis u = {:.4} px, {:.2} × {:.2} px",
-        e.aspect,
-        e.rotation_deg,
-        e.vertical_half_axis_mm,
-        f.contour.axis_u_px,
-        f.contour.width_px,
-        f.contour.height_px
-    );
-    println!("light    p   sensor u, v (px)      Δ (px)   height (px)  incidence  dσ/dΩ (mm²/sr)");
-    for g in &f.glare_points {
-        println!(
-            "{:<8} {}  {:>9.3} {:>9.3}  {:>9.3}  {:>9.3}   {:>7.3}°   {:.4}",
-            g.light,
-            g.order,
-            g.sensor_px[0],
-            g.sensor_px[1],
-            g.delta_px,
-            g.height_px,
-            g.incidence_deg,
-            g.cross_section_mm2_per_sr
-        );
-    }
-    for r in &f.rejected {
-        println!(
-            "{:<8} {}  no glare point ({:?}): {}",
-            r.light, r.order, r.reason, r.detail
-        );
-    }
+    print!("{}", timed.result.table());
     Ok(())
 }

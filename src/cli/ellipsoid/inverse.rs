@@ -74,18 +74,6 @@ pub fn inverse(args: InverseArgs) -> Result<()> {
     if args.rig.json {
         return emit(&timed);
     }
-    let result = &timed.result;
-    println!("{}", result.statement);
-    for s in &result.solutions {
-        println!(
-            "  A = {:.6} ± {:.2e}  φ = {:8.4}° ± {:.2e}°  residual {:.2e} px  fits: {}",
-            s.aspect,
-            s.uncertainty.aspect,
-            s.rotation_deg,
-            s.uncertainty.rotation_deg,
-            s.residual_px,
-            s.fits
-        );
-    }
+    print!("{}", timed.result.table());
     Ok(())
 }

@@ -1,12 +1,11 @@
 //! `glare ellipsoid sweep`: Δ against φ, one curve per A, per light (paper Figs. 15 and 17).
 
 use super::{emit, rig_of, RigArgs, UNIT};
-use crate::cli::common::{write_atomic, CostArgs};
+use crate::cli::common::CostArgs;
 use crate::cli::progress;
 use anyhow::Result;
 use clap::Args;
 use glare::ellipsoid::{self as el, SweepEstimate, Timed};
-use glare::plot::{self, format_from_path};
 use glare::scene::text::grid_or_value;
 use std::path::PathBuf;
 
@@ -48,30 +47,15 @@ pub fn sweep(args: SweepArgs) -> Result<()> {
     bar.finish_and_clear();
     let result = &timed.result;
     if let Some(path) = &args.plot {
-        let format = format_from_path(path)?;
-        let figures = el::sweep_figures(result, args.normalised, &args.lights)?;
-        let size = (1400, 520 * figures.len() as u32);
-        write_atomic(path, &plot::render_grid(&figures, 1, size, format)?)?;
+        el::write_sweep_plot(path, result, args.normalised, &args.lights)?;
     }
     if let Some(path) = &args.data {
-        let mut bytes = serde_json::to_vec_pretty(result)?;
-        bytes.push(b'\n');
-        write_atomic(path, &bytes)?;
+        el::write_sweep_data(path, result)?;
     }
     if args.rig.json {
         return emit(&timed);
     }
-    for light in &result.lights {
-        println!(
-            "{:<8} p = {}: max |Δ| = {:.3} px over {} A × {} φ ({} without a glare point)",
-            light.name,
-            light.order,
-            light.max_abs_delta_px,
-            aspects.len(),
-            rotations.len(),
-            light.missing
-        );
-    }
+    print!("{}", result.table());
     for path in args.plot.iter().chain(&args.data) {
         println!("wrote {}", path.display());
     }
