@@ -168,7 +168,6 @@ fn bench_sequence(c: &mut Criterion) {
         },
     )
     .unwrap();
-    let json = t.to_json();
     let out_root = tmp.path().join("out");
     let run = |input: &Path, format: OutputFormat, run: usize| -> (Duration, PathBuf) {
         let rec = Recording::open(input).unwrap();
@@ -179,8 +178,7 @@ fn bench_sequence(c: &mut Criterion) {
             resume: false,
         };
         let start = Instant::now();
-        let report =
-            correct_recording(&rec, &corr, &json, &opts, &glare::progress::Silent).unwrap();
+        let report = correct_recording(&rec, &corr, &opts, &glare::progress::Silent).unwrap();
         let el = start.elapsed();
         assert_eq!(report.failed, 0);
         (el, out)

@@ -131,7 +131,7 @@ fn correct_and_metric_reports_present_the_library_numbers_and_count_frames() {
         resume: false,
     };
     let t = tracker();
-    let report = imaging::correct_recording(&rec, &c, &m.to_json(), &seq, &t).unwrap();
+    let report = imaging::correct_recording(&rec, &c, &seq, &t).unwrap();
     assert_eq!(t.counts(), (3, 3));
     let r = CorrectReport::new(&c, &rec, &seq, report, 1.5);
     let text = r.summary();

@@ -169,8 +169,7 @@ fn correct_recording_writes_every_frame_resumes_and_leaves_the_recording_untouch
             format: OutputFormat::Png16,
             resume,
         };
-        imaging::correct_recording(&rec, &c, &m.to_json(), &options, &glare::progress::Silent)
-            .unwrap()
+        imaging::correct_recording(&rec, &c, &options, &glare::progress::Silent).unwrap()
     };
     let report = run(false);
     assert_eq!((report.corrected, report.failed), (6, 0));
@@ -201,15 +200,9 @@ fn correct_recording_writes_every_frame_resumes_and_leaves_the_recording_untouch
         format: OutputFormat::Png16,
         resume: false,
     };
-    let err = imaging::correct_recording(
-        &rec,
-        &c,
-        &m.to_json(),
-        &into_input,
-        &glare::progress::Silent,
-    )
-    .unwrap_err()
-    .to_string();
+    let err = imaging::correct_recording(&rec, &c, &into_input, &glare::progress::Silent)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("output directory"), "{err}");
     assert_eq!(snapshot(&input), before, "the recording was modified");
 }

@@ -76,6 +76,9 @@ pub struct AiryBows {
     pub model: &'static str,
 }
 
+/// Supernumerary maxima listed per bow by default (`glare rainbow --airy`).
+pub const DEFAULT_SUPERNUMERARIES: usize = 3;
+
 /// Most supernumeraries a summary lists.
 pub const MAX_SUPERNUMERARIES: usize = 20;
 

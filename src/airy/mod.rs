@@ -48,7 +48,7 @@ mod rainbow;
 mod rays;
 mod validation;
 
-pub use bows::{airy_bows, AiryBow, AiryBows, AIRY_MODEL};
+pub use bows::{airy_bows, AiryBow, AiryBows, AIRY_MODEL, DEFAULT_SUPERNUMERARIES};
 pub use error::{AiryErrorEstimate, SAFETY};
 pub use function::{ai0, ai_prime_zero, ai_zero, airy_ai, MAX_ZERO_INDEX, X_BESSEL, X_SERIES};
 pub use rainbow::{AiryAmplitude, AiryMaximum, AiryRainbow, Polarization, X_MAX, X_MIN};

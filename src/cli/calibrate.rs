@@ -56,7 +56,7 @@ pub fn run(args: CalibrateArgs) -> Result<()> {
     };
     let options = CalibrationOptions {
         statistic,
-        saturation: args.levels.saturation,
+        saturation: args.levels.saturation.saturation,
         dark: args.levels.dark.clone(),
         channels: args.channels.clone(),
     };

@@ -58,9 +58,7 @@ pub fn run(args: CorrectArgs) -> Result<()> {
     };
     let (bar, tracker) =
         correction_args::start(&args.cost, &recording.estimate(FrameWork::Correct))?;
-    let matrix_json = corrector.matrix().to_json();
-    let report =
-        imaging::correct_recording(&recording, &corrector, &matrix_json, &options, &tracker)?;
+    let report = imaging::correct_recording(&recording, &corrector, &options, &tracker)?;
     bar.finish_and_clear();
     let report = CorrectReport::new(&corrector, &recording, &options, report, timer.elapsed_s());
     report.write()?;

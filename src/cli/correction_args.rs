@@ -10,13 +10,20 @@ use glare::progress::Progress;
 use indicatif::ProgressBar;
 use std::path::PathBuf;
 
+/// `--saturation` of every command that reads recorded frames.
+#[derive(Args, Debug, Clone)]
+pub struct SaturationArg {
+    /// Saturation level in counts: a pixel with any channel at or above it is clipped (masked,
+    /// or excluded from a calibration or measurement) (default: 255 or 65535 by bit depth).
+    #[arg(long)]
+    pub saturation: Option<u16>,
+}
+
 /// Saturation and dark levels of the recorded frames.
 #[derive(Args, Debug, Clone)]
 pub struct LevelArgs {
-    /// Saturation level in counts: a pixel with any channel at or above it is clipped (masked,
-    /// or excluded from a calibration) (default: 255 or 65535 by bit depth).
-    #[arg(long)]
-    pub saturation: Option<u16>,
+    #[command(flatten)]
+    pub saturation: SaturationArg,
     /// Dark/offset level in counts, subtracted first: one value or R,G,B.
     #[arg(long, value_delimiter = ',')]
     pub dark: Vec<f64>,
@@ -37,7 +44,7 @@ impl CorrectionArgs {
     pub fn corrector(&self) -> Result<Corrector> {
         let options = CorrectionOptions {
             dark: self.levels.dark.clone(),
-            saturation: self.levels.saturation,
+            saturation: self.levels.saturation.saturation,
         };
         Ok(Corrector::from_matrix_file(&self.matrix, &options)?)
     }

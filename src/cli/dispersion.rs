@@ -5,7 +5,7 @@ use crate::cli::common::{self, MediumArgs, Timer};
 use anyhow::Result;
 use clap::Args;
 use glare::report::dispersion::dispersion_table;
-use glare::scene::{input, Media};
+use glare::scene::input;
 use glare::spectrum::{self, DispersionReport};
 use std::path::PathBuf;
 
@@ -27,7 +27,7 @@ pub struct DispersionArgs {
     #[command(flatten)]
     pub medium: MediumArgs,
     /// Highest rainbow order.
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = spectrum::DEFAULT_PMAX)]
     pub pmax: u32,
     /// Wavelengths sampled across the band.
     #[arg(long, default_value_t = spectrum::DEFAULT_SAMPLES)]
@@ -41,21 +41,19 @@ pub fn run(args: DispersionArgs) -> Result<()> {
     let timer = Timer::start();
     let peak_fwhm = args.peak.zip(args.fwhm);
     let (band, definition) = input::led_band(peak_fwhm, args.spectrum.as_deref(), &args.band)?;
-    let (medium, surrounding, t) = (
-        &args.medium.medium,
-        &args.medium.surrounding,
-        args.medium.temperature,
-    );
-    let media = Media::resolve(medium, surrounding, &[t])?;
-    let (particle, surrounding_model) = media.models(t)?;
-    let d = spectrum::band_dispersion(particle, surrounding_model, band, args.pmax, args.samples)?;
     let spectrum = args.spectrum.as_ref().map(|p| p.display().to_string());
-    let r = DispersionReport::new(d, definition, spectrum, timer.elapsed_s());
+    let media = args.medium.media();
+    let mut r =
+        DispersionReport::compute(&media, band, definition, spectrum, args.pmax, args.samples)?;
+    r.elapsed_s = timer.elapsed_s();
     if args.json {
         // through a Value: `model` of the flattened dispersion is overwritten by the report's
         // (printed directly it would appear twice) and the keys come out sorted
         return common::print_json(&glare::report::json_value(&r, "dispersion")?);
     }
-    print!("{}", dispersion_table(&r, medium, surrounding));
+    print!(
+        "{}",
+        dispersion_table(&r, &media.medium, &media.surrounding)
+    );
     Ok(())
 }

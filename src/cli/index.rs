@@ -1,10 +1,9 @@
 //! `glare index`: the refractive index of a medium, of its surrounding, and the relative index.
 
 use super::common::{print_json, MediumArgs, Timer};
-use anyhow::{bail, Result};
+use anyhow::Result;
 use clap::Args;
 use glare::report::{self, index::IndexReport, index::ModelList};
-use glare::GlareError;
 
 #[derive(Args, Debug)]
 pub struct IndexArgs {
@@ -23,20 +22,14 @@ pub struct IndexArgs {
 
 pub fn run(args: IndexArgs) -> Result<()> {
     let timer = Timer::start();
-    if args.list {
+    // clap requires --wavelength unless --list is given
+    let Some(wavelength_nm) = args.wavelength.filter(|_| !args.list) else {
         let list = ModelList::new(timer.elapsed_s());
         if args.json {
             return print_json(&report::json_value(&list, "models")?);
         }
         print!("{}", list.table());
         return Ok(());
-    }
-    let Some(wavelength_nm) = args.wavelength else {
-        bail!(GlareError::invalid(
-            "--wavelength",
-            "(missing)",
-            "a vacuum wavelength in nm"
-        ));
     };
     let mut r = IndexReport::compute(&args.medium.media(), wavelength_nm)?;
     r.elapsed_s = timer.elapsed_s();

@@ -2,7 +2,7 @@
 //! `glare::measure`, presents.
 
 use super::common::CostArgs;
-use super::correction_args;
+use super::correction_args::{self, SaturationArg};
 use crate::cli::common;
 use anyhow::Result;
 use clap::Args;
@@ -27,9 +27,8 @@ pub struct MeasureArgs {
     /// Output directory: measurements.csv, the plots and frames/<name>.json (resume data).
     #[arg(long)]
     pub out: PathBuf,
-    /// A raw sample at or above this count is clipped (default: the bit depth's largest count).
-    #[arg(long)]
-    pub saturation: Option<u16>,
+    #[command(flatten)]
+    pub saturation: SaturationArg,
     /// Measure every frame again instead of reusing frames/<name>.json.
     #[arg(long)]
     pub fresh: bool,
@@ -45,7 +44,8 @@ pub struct MeasureArgs {
 
 pub fn run(args: MeasureArgs) -> Result<()> {
     let scene = glare::scene::Scene::load(args.scene.as_deref())?;
-    let setup = MeasureSetup::for_scene(&scene, args.matrix.as_deref(), args.saturation)?;
+    let setup =
+        MeasureSetup::for_scene(&scene, args.matrix.as_deref(), args.saturation.saturation)?;
     let recording = Recording::open(&args.input)?;
     let (bar, tracker) =
         correction_args::start(&args.cost, &recording.estimate(FrameWork::Measure))?;

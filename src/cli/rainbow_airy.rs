@@ -19,7 +19,7 @@ pub struct AiryArgs {
     #[arg(long, requires = "airy")]
     pub x: Option<f64>,
     /// Supernumerary maxima listed per bow, for --airy.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = glare::airy::DEFAULT_SUPERNUMERARIES)]
     pub supernumeraries: usize,
 }
 

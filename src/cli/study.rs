@@ -1,13 +1,13 @@
 //! `glare study FILE.toml`: compute a figure described as data (glare-point images per panel)
 //! and write its multi-panel plot and JSON summary.
 
-use super::common::{print_json, write_atomic, CostArgs, Timer};
-use anyhow::{Context, Result};
+use super::common::{print_json, CostArgs};
+use anyhow::Result;
 use clap::Args;
-use glare::plot::{self, ImageFormat};
 use glare::report::study as study_report;
 use glare::study::{self, StudyFile};
 use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(Args, Debug)]
 pub struct StudyArgs {
@@ -24,10 +24,8 @@ pub struct StudyArgs {
 }
 
 pub fn run(args: StudyArgs) -> Result<()> {
-    let timer = Timer::start();
-    let text = std::fs::read_to_string(&args.file)
-        .with_context(|| format!("reading study file {}", args.file.display()))?;
-    let spec = StudyFile::from_toml_str(&text, &args.file.display().to_string())?;
+    let started = Instant::now();
+    let spec = StudyFile::load(&args.file)?;
     let estimate = study::cost::estimate_study(&spec)?;
     if let Some(budget) = args.cost.max_seconds {
         estimate.check_budget(budget)?;
@@ -36,26 +34,17 @@ pub fn run(args: StudyArgs) -> Result<()> {
         super::progress::start(args.cost.quiet, estimate.estimated_s, "image angles");
     let result = study::run_study_reporting(&spec, &tracker)?;
     bar.finish_and_clear();
-    let figures = study::figures(&result, &spec);
-    let png = plot::render_grid(&figures, spec.columns, spec.plot_size, ImageFormat::Png)?;
-    let png_path = args.out.join(format!("{}.png", spec.name));
-    let json_path = args.out.join(format!("{}.json", spec.name));
-    write_atomic(&png_path, &png)?;
-    let summary = study_report::study_json(
-        &spec,
-        &result,
-        &args.file.display().to_string(),
-        &png_path.display().to_string(),
-        timer.elapsed_s(),
-    )?;
-    let mut bytes = serde_json::to_vec_pretty(&summary)?;
-    bytes.push(b'\n');
-    write_atomic(&json_path, &bytes)?;
+    let source = args.file.display().to_string();
+    let written = study::write_study(&spec, &result, &source, &args.out, started)?;
     if args.json {
-        print_json(&summary)?;
+        print_json(&written.summary)?;
     } else {
         print!("{}", study_report::study_table(&result));
-        println!("wrote {} and {}", png_path.display(), json_path.display());
+        println!(
+            "wrote {} and {}",
+            written.png.display(),
+            written.json.display()
+        );
     }
     Ok(())
 }

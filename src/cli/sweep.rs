@@ -57,19 +57,7 @@ pub fn run(args: SweepArgs) -> Result<()> {
     if args.json {
         return print_json(&summary);
     }
-    println!(
-        "{}: {} of {} points computed ({} already done), {} coefficient sets, {:.2} s → {}",
-        sweep.file.name,
-        summary.computed,
-        summary.shard_points,
-        summary.already_done,
-        summary.coefficient_sets,
-        summary.elapsed_s,
-        args.out.join("points.jsonl").display()
-    );
-    for p in &summary.plots {
-        println!("plot: {}", args.out.join(p).display());
-    }
+    print!("{}", summary.text(&sweep.file.name, &args.out));
     Ok(())
 }
 

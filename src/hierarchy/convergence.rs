@@ -122,6 +122,16 @@ pub fn model_convergence(
     model_convergence_with(m, xs, orders, z_window, points, &crate::progress::Silent)
 }
 
+/// Default size parameters of `glare convergence models` (`--x`), comma-separated text.
+pub const MODEL_STUDY_XS: &str = "1e3,1e4,1e5";
+/// Default orders p of the model study (`--orders`): the primary and secondary bows.
+pub const MODEL_STUDY_ORDERS: &str = "2,3";
+/// Default window in Airy units z around each bow (`--z-window`, LO:HI): the primary peak
+/// (z = −1.02) and the first supernumeraries on the bright side, the fall-off on the dark side.
+pub const MODEL_STUDY_Z_WINDOW: &str = "-4:3";
+/// Default angles in the window (`--points`).
+pub const MODEL_STUDY_POINTS: usize = 561;
+
 /// What [`model_convergence`] will cost: per x the Mie coefficients and two Debye splits, per
 /// (p, x) case two Debye-order and one Mie evaluation at `points` angles (GO and Airy take
 /// microseconds).

@@ -23,7 +23,8 @@ mod orders;
 
 pub use convergence::{
     convergence_figures, model_convergence, model_convergence_estimate, model_convergence_with,
-    ConvergenceCase, ModelConvergence, ModelPoint,
+    ConvergenceCase, ModelConvergence, ModelPoint, MODEL_STUDY_ORDERS, MODEL_STUDY_POINTS,
+    MODEL_STUDY_XS, MODEL_STUDY_Z_WINDOW,
 };
 pub use orders::{answer, orders_at, OrderIntensity, OrdersAnswer, Selection};
 

@@ -243,13 +243,12 @@ fn manifest(corrector: &Corrector, matrix_json: &Value, format: OutputFormat) ->
 /// `<name>.<light>.png` (or `.tiff`) per light and `<name>.mask.png` (255 where any input
 /// channel is at the saturation level), each through a temporary file and a rename. Inputs are
 /// only read. A frame that cannot be read, is not 8/16-bit RGB, or differs in size from the
-/// sequence is reported in the result and the others are still processed. `matrix_json` (the
-/// matrix file) is kept in the output's `glare-correct.json` so that `resume` can refuse to
-/// mix outputs of different corrections. `progress` counts frames (the total announced first).
+/// sequence is reported in the result and the others are still processed. The corrector's
+/// matrix (as in its matrix file) is kept in the output's `glare-correct.json` so that `resume`
+/// can refuse to mix outputs of different corrections. `progress` counts frames (the total announced first).
 pub fn correct_recording(
     recording: &Recording,
     corrector: &Corrector,
-    matrix_json: &Value,
     options: &SequenceOptions,
     progress: &dyn Progress,
 ) -> Result<SequenceReport> {
@@ -276,7 +275,7 @@ pub fn correct_recording(
         ));
     }
     let suffixes = output_suffixes(corrector, options.format)?;
-    let manifest = manifest(corrector, matrix_json, options.format);
+    let manifest = manifest(corrector, &corrector.matrix().to_json(), options.format);
     let manifest_path = out.join(MANIFEST);
     if options.resume && manifest_path.exists() {
         let text = std::fs::read_to_string(&manifest_path).map_err(|e| GlareError::Io {

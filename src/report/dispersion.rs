@@ -2,8 +2,36 @@
 //! spread over an LED's band (paper section 4.3), against the paper's p = 1 bound. The typed
 //! result and its JSON are [`crate::spectrum::DispersionReport`].
 
-use crate::spectrum::{DispersionReport, Spread};
+use crate::error::Result;
+use crate::scene::{input::MediaChoice, Media};
+use crate::spectrum::{band_dispersion, DispersionReport, Spread};
 use std::fmt::Write as _;
+
+impl DispersionReport {
+    /// The dispersion of `media` over `band_nm` (chosen by `band_definition`, from the file
+    /// `spectrum` if any) up to rainbow order `pmax` at `samples` wavelengths, timed.
+    pub fn compute(
+        media: &MediaChoice,
+        band_nm: (f64, f64),
+        band_definition: String,
+        spectrum: Option<String>,
+        pmax: u32,
+        samples: usize,
+    ) -> Result<DispersionReport> {
+        let start = std::time::Instant::now();
+        let t = media.temperature_c;
+        let resolved = Media::resolve(&media.medium, &media.surrounding, &[t])?;
+        let (particle, surrounding) = resolved.models(t)?;
+        let d = band_dispersion(particle, surrounding, band_nm, pmax, samples)?;
+        let elapsed_s = start.elapsed().as_secs_f64();
+        Ok(DispersionReport::new(
+            d,
+            band_definition,
+            spectrum,
+            elapsed_s,
+        ))
+    }
+}
 
 /// Each quantity at the two band ends and its spread, for `medium` in `surrounding`.
 pub fn dispersion_table(r: &DispersionReport, medium: &str, surrounding: &str) -> String {
@@ -57,8 +85,14 @@ mod tests {
     fn report(band: (f64, f64)) -> DispersionReport {
         let water = model_by_name("water-iapws", 20.0).unwrap();
         let air = model_by_name("air", 20.0).unwrap();
-        let d =
-            crate::spectrum::band_dispersion(water.as_ref(), air.as_ref(), band, 7, 21).unwrap();
+        let d = crate::spectrum::band_dispersion(
+            water.as_ref(),
+            air.as_ref(),
+            band,
+            crate::spectrum::DEFAULT_PMAX,
+            21,
+        )
+        .unwrap();
         DispersionReport::new(d, "peak ± FWHM/2".into(), None, 0.125)
     }
 

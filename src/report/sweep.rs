@@ -84,6 +84,26 @@ pub struct RunSummary {
     pub elapsed_s: f64,
 }
 
+impl RunSummary {
+    /// The text of `glare sweep`: points computed and skipped, coefficient sets, time and the
+    /// points file, then one line per plot (paths under `out_dir`).
+    pub fn text(&self, name: &str, out_dir: &Path) -> String {
+        let mut out = format!(
+            "{name}: {} of {} points computed ({} already done), {} coefficient sets, {:.2} s → {}\n",
+            self.computed,
+            self.shard_points,
+            self.already_done,
+            self.coefficient_sets,
+            self.elapsed_s,
+            out_dir.join("points.jsonl").display()
+        );
+        for p in &self.plots {
+            out.push_str(&format!("plot: {}\n", out_dir.join(p).display()));
+        }
+        out
+    }
+}
+
 fn io_err(path: &Path, e: std::io::Error) -> GlareError {
     GlareError::Io {
         path: path.display().to_string(),

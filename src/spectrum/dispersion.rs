@@ -10,6 +10,9 @@ use serde::Serialize;
 /// Default number of wavelengths sampled across a band.
 pub const DEFAULT_SAMPLES: usize = 33;
 
+/// Default highest rainbow order of `glare dispersion` (the rainbows up to p = 7).
+pub const DEFAULT_PMAX: u32 = 7;
+
 /// The paper's bound on the p = 1 angular dispersion over its LED spectra (section 4.3), degrees.
 pub const PAPER_P1_BOUND_DEG: f64 = 0.25;
 

@@ -37,7 +37,7 @@ mod transfer;
 pub use camera::{transmittance_from_csv_file, transmittance_from_csv_str, CameraResponse};
 pub use dispersion::{
     band_dispersion, peak_band, spectrum_band, BandDispersion, DispersionReport, RainbowSpread,
-    Spread, DEFAULT_SAMPLES, PAPER_P1_BOUND_DEG,
+    Spread, DEFAULT_PMAX, DEFAULT_SAMPLES, PAPER_P1_BOUND_DEG,
 };
 pub use quadrature::gauss_legendre;
 pub use transfer::{

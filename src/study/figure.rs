@@ -1,7 +1,54 @@
 //! Plot panels of a study: log intensity against w, total and per order (paper Fig. 10 style).
 
 use super::{PanelResult, StudyFile, StudyResult};
-use crate::plot::{palette, Figure, Rgb, Series, VLine};
+use crate::error::{GlareError, Result};
+use crate::plot::{palette, Figure, ImageFormat, Rgb, Series, VLine};
+use std::path::{Path, PathBuf};
+
+/// The files [`write_study`] wrote and the JSON summary in the second.
+#[derive(Debug, Clone)]
+pub struct WrittenStudy {
+    pub png: PathBuf,
+    pub json: PathBuf,
+    pub summary: serde_json::Value,
+}
+
+/// Writes `DIR/NAME.png` (the panels of [`figures`]) and `DIR/NAME.json` (the summary of
+/// [`crate::report::study::study_json`], `elapsed_s` counted from `started`), each through a
+/// temporary and a rename. `study_file` names the study's source in the JSON.
+pub fn write_study(
+    study: &StudyFile,
+    result: &StudyResult,
+    study_file: &str,
+    dir: &Path,
+    started: std::time::Instant,
+) -> Result<WrittenStudy> {
+    let png = crate::plot::render_grid(
+        &figures(result, study),
+        study.columns,
+        study.plot_size,
+        ImageFormat::Png,
+    )?;
+    let png_path = dir.join(format!("{}.png", study.name));
+    let json_path = dir.join(format!("{}.json", study.name));
+    crate::report::write_atomic(&png_path, &png)?;
+    let summary = crate::report::study::study_json(
+        study,
+        result,
+        study_file,
+        &png_path.display().to_string(),
+        started.elapsed().as_secs_f64(),
+    )?;
+    let mut bytes =
+        serde_json::to_vec_pretty(&summary).map_err(|e| GlareError::serialize("study JSON", e))?;
+    bytes.push(b'\n');
+    crate::report::write_atomic(&json_path, &bytes)?;
+    Ok(WrittenStudy {
+        png: png_path,
+        json: json_path,
+        summary,
+    })
+}
 
 /// One figure per panel of `result` (computed from `study`), ready for
 /// [`crate::plot::render_grid`]: the log axis spans `study.decades` below the largest value (of

@@ -22,7 +22,7 @@ pub mod scene;
 mod spec;
 pub mod sweep;
 
-pub use figure::figures;
+pub use figure::{figures, write_study, WrittenStudy};
 pub use scene::{run_scene, run_scene_cached, AngleGlarePoints, LightResult, SceneResult};
 pub use spec::{PanelSpec, StudyFile, WGridSpec, MAX_PANELS, MAX_STUDY_ORDER};
 

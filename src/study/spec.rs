@@ -216,6 +216,12 @@ impl StudyFile {
         }
     }
 
+    /// Reads, parses and validates a study file; errors name the path.
+    pub fn load(path: &std::path::Path) -> Result<Self> {
+        let text = crate::scene::read_text(path, "study file")?;
+        Self::from_toml_str(&text, &path.display().to_string())
+    }
+
     /// Parses and validates a study. `source` names it in errors (e.g. the file path).
     pub fn from_toml_str(text: &str, source: &str) -> Result<Self> {
         let study: StudyFile = toml::from_str(text).map_err(|e| GlareError::InvalidInput {
