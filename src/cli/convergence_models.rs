@@ -17,16 +17,16 @@ pub struct ConvergenceModelsArgs {
     #[arg(long, default_value_t = glare::scene::paper::WATER_IN_AIR_RED)]
     pub m: f64,
     /// Size parameters, comma-separated.
-    #[arg(long, default_value = "1e3,1e4,1e5")]
+    #[arg(long, default_value = glare::hierarchy::MODEL_STUDY_XS)]
     pub x: String,
     /// Orders p (each needs a rainbow), comma-separated.
-    #[arg(long, default_value = "2,3")]
+    #[arg(long, default_value = glare::hierarchy::MODEL_STUDY_ORDERS)]
     pub orders: String,
     /// Window in Airy units z around each bow, LO:HI (primary peak at z = −1.02, first supernumerary at −3.25).
-    #[arg(long, default_value = "-4:3", allow_hyphen_values = true)]
+    #[arg(long, default_value = glare::hierarchy::MODEL_STUDY_Z_WINDOW, allow_hyphen_values = true)]
     pub z_window: String,
     /// Angles in the window.
-    #[arg(long, default_value_t = 561)]
+    #[arg(long, default_value_t = glare::hierarchy::MODEL_STUDY_POINTS)]
     pub points: usize,
     /// Write the error-against-time plot (.png or .svg), one panel per order.
     #[arg(long)]
