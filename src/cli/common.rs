@@ -14,9 +14,11 @@ pub use glare::scene::text::angles as parse_angles;
 /// is made from a typed result by [`glare::report::json_value`], which refuses them first.
 pub fn print_json<T: serde::Serialize + ?Sized>(value: &T) -> Result<()> {
     glare::report::require_finite(value, "JSON output")?;
-    let text = serde_json::to_string_pretty(value)?;
-    let mut stdout = std::io::stdout().lock();
-    writeln!(stdout, "{text}")?;
+    // streamed: a large result is not held twice (as a string) in memory
+    let mut stdout = std::io::BufWriter::new(std::io::stdout().lock());
+    serde_json::to_writer_pretty(&mut stdout, value)?;
+    writeln!(stdout)?;
+    stdout.flush()?;
     Ok(())
 }
 

@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::hierarchy::OrdersAnswer;
 use crate::study::orders::{OrdersAtLight, OrdersOverRange, WaveComparison};
+use serde::Serialize;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -15,21 +16,43 @@ pub fn orders_json(result: &OrdersAtLight, plot_uv: Option<&str>, elapsed_s: f64
     Ok(v)
 }
 
-/// The JSON of a range: the result plus `theta_range` {start, stop, step}, `plot` (the map
-/// written, if any), `model` and `elapsed_s`. Refuses a NaN.
-pub fn orders_range_json(
-    range: &OrdersOverRange,
+/// The JSON of `glare orders --theta-range`: the result plus `theta_range` {start, stop, step},
+/// `plot` (the map written, if any), `model` and `elapsed_s`. Typed, so a dense map (180 001
+/// angles) is written straight from the result instead of through a JSON tree ~10× its size.
+#[derive(Debug, Serialize)]
+pub struct OrdersRangeReport<'a> {
+    #[serde(flatten)]
+    pub range: &'a OrdersOverRange,
+    pub theta_range: ThetaRange,
+    pub plot: Option<&'a str>,
+    pub model: &'a str,
+    pub elapsed_s: f64,
+}
+
+/// The angles of a range, degrees.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ThetaRange {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
+/// [`OrdersRangeReport`] of `range`, refusing a NaN anywhere in it.
+pub fn orders_range_json<'a>(
+    range: &'a OrdersOverRange,
     (start, stop, step): (f64, f64, f64),
-    plot: Option<&str>,
-    model: &str,
+    plot: Option<&'a str>,
+    model: &'a str,
     elapsed_s: f64,
-) -> Result<Value> {
-    let mut v = super::json_value(range, "results")?;
-    v["theta_range"] = json!({"start": start, "stop": stop, "step": step});
-    v["plot"] = json!(plot);
-    v["model"] = json!(model);
-    v["elapsed_s"] = json!(elapsed_s);
-    Ok(v)
+) -> Result<OrdersRangeReport<'a>> {
+    super::require_finite(range, "results")?;
+    Ok(OrdersRangeReport {
+        range,
+        theta_range: ThetaRange { start, stop, step },
+        plot,
+        model,
+        elapsed_s,
+    })
 }
 
 /// The GO table of one light: every glare point with its image-plane position (u, v) and its
