@@ -101,10 +101,10 @@ pub fn go_over_angles_tracked(
 /// Default step of `glare orders --theta-range START:STOP`, degrees.
 pub const RANGE_STEP_DEG: f64 = 0.25;
 
-/// Seconds per angle of writing the `--theta-range --json` answer (serialising ~10 glare
-/// points per angle), measured with `glare orders --theta-range 0:180:0.01 --json` on an
-/// Intel Xeon @ 2.00 GHz, 2 cores (3.7 s for 18 001 angles against 1.3 s for the table).
-pub const RANGE_JSON_S_PER_ANGLE: f64 = 1.3e-4;
+/// Seconds per angle of writing the `--theta-range --json` answer (~10 glare points per angle,
+/// streamed): `glare orders --theta-range 0:180:0.001` took 12.8 s with `--json` and 6.0 s
+/// for the table on an Intel Xeon @ 2.00 GHz, 2 cores (180 001 angles).
+pub const RANGE_JSON_S_PER_ANGLE: f64 = 4e-5;
 
 /// The GO answer over a range of angles, as `glare orders --theta-range` reports it.
 #[derive(Debug, Clone, Serialize)]
@@ -130,11 +130,13 @@ impl OrdersOverRange {
     }
 
     /// What the answer at `angles` angles costs: the GO search at each (all orders up to pmax =
-    /// 10, [`super::plan::GO_CALL_S`]) and, with `json`, writing it.
+    /// 10, [`super::plan::GO_CALL_S`], on the worker threads) and, with `json`, writing it.
     pub fn estimate(angles: usize, json: bool) -> super::cost::CostEstimate {
         let output = if json { RANGE_JSON_S_PER_ANGLE } else { 0.0 };
+        let threads = rayon::current_num_threads().max(1) as f64;
         super::cost::CostEstimate {
-            estimated_s: angles as f64 * (super::plan::GO_CALL_S + output),
+            // the angles run in parallel; the output is written by one thread
+            estimated_s: angles as f64 * (super::plan::GO_CALL_S / threads + output),
             basis: format!(
                 "GO glare points at {angles} angles{}",
                 if json { ", as JSON" } else { "" }
