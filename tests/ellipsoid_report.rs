@@ -103,3 +103,28 @@ fn sweep_text_and_data_file() {
     el::write_sweep_plot(&plot, &r, true, &[]).unwrap();
     assert!(std::fs::read_to_string(&plot).unwrap().contains("<svg"));
 }
+
+#[test]
+fn measurements_pair_each_delta_with_its_height() {
+    use glare::ellipsoid::Measurement;
+    let m =
+        Measurement::from_lights(&[("red", Some(2.5), Some(-1.0)), ("green", Some(-3.0), None)])
+            .unwrap();
+    assert_eq!(m.len(), 2);
+    assert_eq!(
+        (m[0].light.as_str(), m[0].delta_px, m[0].height_px),
+        ("red", 2.5, Some(-1.0))
+    );
+    assert_eq!((m[1].light.as_str(), m[1].height_px), ("green", None));
+    // a light without Δ is left out; a height without Δ is refused naming its field
+    assert!(Measurement::from_lights(&[("red", None, None)])
+        .unwrap()
+        .is_empty());
+    let msg = Measurement::from_lights(&[("green", None, Some(1.0))])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("height-green") && msg.contains("--delta-green"),
+        "{msg}"
+    );
+}

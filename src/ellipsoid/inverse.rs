@@ -36,6 +36,32 @@ pub struct Measurement {
     pub height_px: Option<f64>,
 }
 
+impl Measurement {
+    /// The measurements of the lights given as (light, Δ, height): a light without Δ is left
+    /// out, and a height without its Δ is refused (field `height-LIGHT`).
+    pub fn from_lights(lights: &[(&str, Option<f64>, Option<f64>)]) -> Result<Vec<Measurement>> {
+        let mut out = Vec::new();
+        for &(light, delta, height) in lights {
+            match (delta, height) {
+                (Some(delta_px), height_px) => out.push(Measurement {
+                    light: light.into(),
+                    delta_px,
+                    height_px,
+                }),
+                (None, Some(_)) => {
+                    return Err(GlareError::invalid(
+                        format!("height-{light}"),
+                        "given",
+                        format!("--delta-{light} with it"),
+                    ))
+                }
+                (None, None) => {}
+            }
+        }
+        Ok(out)
+    }
+}
+
 /// Options of the inverse.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct InverseOptions {

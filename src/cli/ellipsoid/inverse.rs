@@ -1,11 +1,9 @@
 //! `glare ellipsoid inverse`: (A, φ) from measured Δ of the red and green p = 0 glare points.
 
 use super::{emit, rig_of, RigArgs};
-use anyhow::bail;
 use anyhow::Result;
 use clap::Args;
 use glare::ellipsoid::{self as el, Measurement, Timed};
-use glare::GlareError;
 
 #[derive(Args, Debug)]
 pub struct InverseArgs {
@@ -40,30 +38,10 @@ pub struct InverseArgs {
 
 pub fn inverse(args: InverseArgs) -> Result<()> {
     let rig = rig_of(&args.rig)?;
-    let mut measurements = Vec::new();
-    for (light, delta, height, flag) in [
-        ("red", args.delta_red, args.height_red, "--height-red"),
-        (
-            "green",
-            args.delta_green,
-            args.height_green,
-            "--height-green",
-        ),
-    ] {
-        match (delta, height) {
-            (Some(d), h) => measurements.push(Measurement {
-                light: light.into(),
-                delta_px: d,
-                height_px: h,
-            }),
-            (None, Some(_)) => bail!(GlareError::invalid(
-                flag,
-                "given",
-                format!("--delta-{light} with it")
-            )),
-            (None, None) => {}
-        }
-    }
+    let measurements = Measurement::from_lights(&[
+        ("red", args.delta_red, args.height_red),
+        ("green", args.delta_green, args.height_green),
+    ])?;
     let options = el::InverseOptions {
         pixel_error_px: args.pixel_error,
         aspect_max: args.aspect_max,
