@@ -76,6 +76,31 @@ impl<F: Fn(u64, u64) + Sync> Progress for Tracker<F> {
     }
 }
 
+/// Angles below which an amplitude sum is evaluated in one call (chunks would only add
+/// overhead), and about how many chunks a longer sum is split into for progress reports.
+pub const ANGLE_CHUNK_MIN: usize = 4096;
+pub const ANGLE_CHUNKS: usize = 64;
+
+/// Runs `eval` over consecutive chunks of `0..len` angles ([`ANGLE_CHUNKS`] chunks of at least
+/// [`ANGLE_CHUNK_MIN`]), reporting each finished chunk done to `progress` (the caller has
+/// announced the work). Amplitude sums take every angle on its own, so chunking changes
+/// nothing in the result.
+pub fn for_each_angle_chunk(
+    len: usize,
+    progress: &dyn Progress,
+    mut eval: impl FnMut(std::ops::Range<usize>) -> crate::error::Result<()>,
+) -> crate::error::Result<()> {
+    let chunk = chunk_len(len, ANGLE_CHUNKS, ANGLE_CHUNK_MIN);
+    let mut start = 0;
+    while start < len {
+        let end = (start + chunk).min(len);
+        eval(start..end)?;
+        progress.work_done((end - start) as u64);
+        start = end;
+    }
+    Ok(())
+}
+
 /// Splits `len` items into consecutive chunks for progress reports: one chunk below
 /// `min_chunk` items, else about `parts` chunks of at least `min_chunk` (a multiple of 64, so
 /// SIMD batches stay full). Returns the chunk length.

@@ -336,8 +336,8 @@ pub fn amplitudes(
     })
 }
 
-/// [`amplitudes`] in consecutive chunks of angles, each reported to `progress` (one unit per
-/// angle); every angle is summed on its own, so the result equals one call.
+/// [`amplitudes`] announcing its angles to `progress` and reporting them chunk by chunk
+/// ([`amplitudes_chunked`]); the result equals one call.
 pub fn amplitudes_tracked(
     coefficients: &DebyeCoefficients,
     components: &[Component],
@@ -347,17 +347,27 @@ pub fn amplitudes_tracked(
     check_components(components)?;
     mie::check_angles(angles_deg)?;
     progress.add_work(angles_deg.len() as u64);
-    let chunk = crate::progress::chunk_len(angles_deg.len(), 64, crate::mie::PROGRESS_MIN_ANGLES);
+    amplitudes_chunked(coefficients, components, angles_deg, progress)
+}
+
+/// [`amplitudes`] in consecutive chunks of angles, each finished chunk reported done to
+/// `progress` (the caller has announced the work; [`crate::progress::for_each_angle_chunk`]).
+pub fn amplitudes_chunked(
+    coefficients: &DebyeCoefficients,
+    components: &[Component],
+    angles_deg: &[f64],
+    progress: &dyn crate::progress::Progress,
+) -> Result<ComponentAmplitudes> {
     let k = components.len();
     let (mut s1, mut s2) = (vec![Vec::new(); k], vec![Vec::new(); k]);
-    for part in angles_deg.chunks(chunk) {
-        let (a, b) = amplitudes(coefficients, components, part)?.into_rows();
+    crate::progress::for_each_angle_chunk(angles_deg.len(), progress, |range| {
+        let (a, b) = amplitudes(coefficients, components, &angles_deg[range])?.into_rows();
         for (j, (a, b)) in a.into_iter().zip(b).enumerate() {
             s1[j].extend(a);
             s2[j].extend(b);
         }
-        progress.work_done(part.len() as u64);
-    }
+        Ok(())
+    })?;
     Ok(ComponentAmplitudes {
         angles_deg: angles_deg.to_vec(),
         components: components.to_vec(),

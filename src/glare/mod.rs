@@ -86,29 +86,23 @@ impl<T: AmplitudeSource + ?Sized> AmplitudeSource for &T {
     }
 }
 
-/// Angles per chunk below which a pass is evaluated in one call (chunking would only add
-/// overhead), and the number of chunks a longer pass is split into for progress reports.
-const PROGRESS_MIN_CHUNK: usize = 4096;
-const PROGRESS_CHUNKS: usize = 64;
-
-/// `eval` over `theta_rad` in consecutive chunks, reporting each chunk to `progress`. Every
-/// angle is evaluated on its own by the Mie/Debye sums, so the result equals one call.
+/// `eval` over `theta_rad` in consecutive chunks, reporting each chunk to `progress`
+/// ([`crate::progress::for_each_angle_chunk`]); the result equals one call.
 pub fn chunked_amplitudes(
     theta_rad: &[f64],
     progress: &dyn Progress,
     eval: impl Fn(&[f64]) -> Result<(Vec<Complex64>, Vec<Complex64>)>,
 ) -> Result<(Vec<Complex64>, Vec<Complex64>)> {
-    let chunk = crate::progress::chunk_len(theta_rad.len(), PROGRESS_CHUNKS, PROGRESS_MIN_CHUNK);
     let (mut s1, mut s2) = (
         Vec::with_capacity(theta_rad.len()),
         Vec::with_capacity(theta_rad.len()),
     );
-    for part in theta_rad.chunks(chunk) {
-        let (a, b) = eval(part)?;
+    crate::progress::for_each_angle_chunk(theta_rad.len(), progress, |range| {
+        let (a, b) = eval(&theta_rad[range])?;
         s1.extend(a);
         s2.extend(b);
-        progress.work_done(part.len() as u64);
-    }
+        Ok(())
+    })?;
     Ok((s1, s2))
 }
 

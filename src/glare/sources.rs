@@ -192,27 +192,17 @@ impl AmplitudeSource for DebyeComponentView<'_> {
         if hit {
             progress.work_done(theta_rad.len() as u64);
         } else {
-            let k = self.shared.components.len();
-            let (mut s1, mut s2) = (vec![Vec::new(); k], vec![Vec::new(); k]);
-            let chunk = crate::progress::chunk_len(
-                theta_rad.len(),
-                super::PROGRESS_CHUNKS,
-                super::PROGRESS_MIN_CHUNK,
-            );
-            for part in theta_rad.chunks(chunk) {
-                let deg: Vec<f64> = part
-                    .iter()
-                    .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
-                    .collect();
-                let amp =
-                    debye::amplitudes(&self.shared.coefficients, &self.shared.components, &deg)?;
-                let (a, b) = amp.into_rows();
-                for (j, (a, b)) in a.into_iter().zip(b).enumerate() {
-                    s1[j].extend(a);
-                    s2[j].extend(b);
-                }
-                progress.work_done(part.len() as u64);
-            }
+            let deg: Vec<f64> = theta_rad
+                .iter()
+                .map(|&t| rad_to_deg(t).clamp(0.0, 180.0))
+                .collect();
+            let (s1, s2) = debye::amplitudes_chunked(
+                &self.shared.coefficients,
+                &self.shared.components,
+                &deg,
+                progress,
+            )?
+            .into_rows();
             *cache = Some(ComponentCache {
                 theta_rad: theta_rad.to_vec(),
                 s1,

@@ -182,13 +182,8 @@ pub fn solve(x: f64, m: Complex64, angles_deg: &[f64], rule: TermRule) -> Result
     solve_tracked(x, m, angles_deg, rule, &crate::progress::Silent)
 }
 
-/// Angles per chunk of a tracked amplitude sum: below it one call (chunks would only add
-/// overhead); a longer list is split into about [`PROGRESS_PARTS`] chunks.
-pub const PROGRESS_MIN_ANGLES: usize = 4096;
-const PROGRESS_PARTS: usize = 64;
-
-/// [`amplitudes`] in consecutive chunks, each reported to `progress` (one unit per angle);
-/// every angle is summed on its own, so the result equals one call.
+/// [`amplitudes`] in consecutive chunks, each reported to `progress` (one unit per angle,
+/// [`crate::progress::for_each_angle_chunk`]); the result equals one call.
 pub fn amplitudes_tracked(
     c: &Coefficients,
     angles_deg: &[f64],
@@ -196,18 +191,17 @@ pub fn amplitudes_tracked(
 ) -> Result<Amplitudes> {
     check_angles(angles_deg)?;
     progress.add_work(angles_deg.len() as u64);
-    let chunk = crate::progress::chunk_len(angles_deg.len(), PROGRESS_PARTS, PROGRESS_MIN_ANGLES);
     let mut out = Amplitudes {
         angles_deg: angles_deg.to_vec(),
         s1: Vec::with_capacity(angles_deg.len()),
         s2: Vec::with_capacity(angles_deg.len()),
     };
-    for part in angles_deg.chunks(chunk) {
-        let a = amplitudes(c, part)?;
+    crate::progress::for_each_angle_chunk(angles_deg.len(), progress, |range| {
+        let a = amplitudes(c, &angles_deg[range])?;
         out.s1.extend(a.s1);
         out.s2.extend(a.s2);
-        progress.work_done(part.len() as u64);
-    }
+        Ok(())
+    })?;
     Ok(out)
 }
 
