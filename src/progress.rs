@@ -21,6 +21,46 @@ pub fn announcement(estimated_s: f64) -> Option<String> {
     })
 }
 
+/// The expected cost of one computation, before it runs (every long command's estimate: the
+/// budget check of `--max-seconds` and the line printed above [`ANNOUNCE_ABOVE_S`]).
+#[derive(Debug, Clone, serde::Serialize, PartialEq)]
+pub struct CostEstimate {
+    pub estimated_s: f64,
+    /// What the number assumes (work counted, cost model, threads).
+    pub basis: String,
+    /// Cheaper choices that still answer the question, named when a budget refuses the run.
+    pub cheaper: Vec<String>,
+}
+
+impl CostEstimate {
+    /// Refuses an estimate above `max_seconds` (field `max-seconds`), naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: f64) -> crate::error::Result<()> {
+        crate::error::require_positive("max-seconds", max_seconds)?;
+        if self.estimated_s <= max_seconds {
+            return Ok(());
+        }
+        Err(crate::error::GlareError::invalid(
+            "max-seconds",
+            max_seconds,
+            format!(
+                "a budget ≥ the estimate {:.1} s ({}); cheaper: {}",
+                self.estimated_s,
+                self.basis,
+                self.cheaper.join("; ")
+            ),
+        ))
+    }
+
+    /// The estimate in seconds after [`CostEstimate::check_budget`] against `max_seconds` (when
+    /// given).
+    pub fn checked(&self, max_seconds: Option<f64>) -> crate::error::Result<f64> {
+        if let Some(budget) = max_seconds {
+            self.check_budget(budget)?;
+        }
+        Ok(self.estimated_s)
+    }
+}
+
 /// Receives the work a computation expects and finishes.
 pub trait Progress: Sync {
     /// `units` more work is expected (one pass of an adaptive rule, one more image …).

@@ -4,8 +4,8 @@ use super::drop::EllipsoidShape;
 use super::rig::{EllipsoidRig, ForwardOptions};
 use crate::error::{GlareError, Result};
 use crate::plot::{palette, Figure, Series};
+use crate::progress::CostEstimate;
 use crate::progress::{Progress, Silent};
-use crate::study::cost::CostEstimate;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

@@ -139,7 +139,7 @@ pub fn model_convergence_estimate(
     xs: &[f64],
     orders: &[u32],
     points: usize,
-) -> Result<crate::study::cost::CostEstimate> {
+) -> Result<crate::progress::CostEstimate> {
     let mut seconds = 0.0;
     for &x in xs {
         crate::error::require_positive("x", x)?;
@@ -152,7 +152,7 @@ pub fn model_convergence_estimate(
                         + COSTS.seconds(Model::Airy, x, points)));
     }
     let largest = xs.iter().cloned().fold(0.0, f64::max);
-    Ok(crate::study::cost::CostEstimate {
+    Ok(crate::progress::CostEstimate {
         estimated_s: seconds,
         basis: format!(
             "{} cases of {points} angles, x ≤ {largest:.0}; hierarchy::COSTS on one thread",

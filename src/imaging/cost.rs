@@ -11,7 +11,7 @@
 //! free sphere renders up to 2× slower, a loaded machine slower still.
 
 use super::Recording;
-use crate::error::{require_positive, GlareError, Result};
+use crate::error::Result;
 
 /// What is done per frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -85,15 +85,8 @@ impl FrameWork {
 }
 
 impl FrameEstimate {
-    /// Refuses an estimate above `max_seconds` (`--max-seconds`), naming the cheaper choices.
-    pub fn check_budget(&self, max_seconds: Option<f64>) -> Result<()> {
-        let Some(max) = max_seconds else {
-            return Ok(());
-        };
-        require_positive("max-seconds", max)?;
-        if self.estimated_s <= max {
-            return Ok(());
-        }
+    /// The estimate as every command's budget check takes it, with the cheaper choices.
+    pub fn cost(&self) -> crate::progress::CostEstimate {
         let cheaper = match self.work {
             FrameWork::Render => {
                 "fewer --frames, a smaller camera frame_px in the scene, or --resume"
@@ -102,19 +95,22 @@ impl FrameEstimate {
             FrameWork::Correct => "fewer frames in --input, or --resume",
             FrameWork::Statistics => "fewer frames in the recordings",
         };
-        Err(GlareError::invalid(
-            "max-seconds",
-            max,
-            format!(
-                "a budget ≥ the estimate {:.1} s ({} frames of {:.2} Mpixel at {} core-s/Mpixel \
-                 over {} threads); cheaper: {cheaper}",
-                self.estimated_s,
+        crate::progress::CostEstimate {
+            estimated_s: self.estimated_s,
+            basis: format!(
+                "{} frames of {:.2} Mpixel at {} core-s/Mpixel over {} threads",
                 self.frames,
                 self.pixels as f64 * 1e-6,
                 self.work.core_seconds_per_megapixel(),
                 rayon::current_num_threads()
             ),
-        ))
+            cheaper: vec![cheaper.into()],
+        }
+    }
+
+    /// Refuses an estimate above `max_seconds` (`--max-seconds`), naming the cheaper choices.
+    pub fn check_budget(&self, max_seconds: Option<f64>) -> Result<()> {
+        self.cost().checked(max_seconds).map(drop)
     }
 }
 

@@ -1,59 +1,16 @@
-//! What a computation will cost before it runs: an estimate in seconds from the hierarchy's cost
-//! model ([`crate::hierarchy::COSTS`]), what it assumes, and the cheaper choices a refused
-//! budget names. Commands print the estimate first when it is above
+//! What a computation will cost before it runs: estimates in seconds from the hierarchy's cost
+//! model ([`crate::hierarchy::COSTS`]) as a [`CostEstimate`] (what it assumes, and the cheaper
+//! choices a refused budget names). Commands print the estimate first when it is above
 //! [`crate::progress::ANNOUNCE_ABOVE_S`], then show progress.
 
 use super::StudyFile;
-use crate::error::{GlareError, Result};
+use crate::error::Result;
 use crate::glare::{initial_quadrature, ImageSetup, Lens};
 use crate::hierarchy::{Model, COSTS};
 use crate::scene::Media;
 use crate::units::size_parameter;
-use serde::Serialize;
 
-/// The expected cost of one computation.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct CostEstimate {
-    pub estimated_s: f64,
-    /// What the number assumes (work counted, cost model, threads).
-    pub basis: String,
-    /// Cheaper choices that still answer the question, named when a budget refuses the run.
-    pub cheaper: Vec<String>,
-}
-
-impl CostEstimate {
-    /// Refuses an estimate above `max_seconds` (field `max-seconds`), naming the cheaper choices.
-    pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
-        crate::error::require_positive("max-seconds", max_seconds)?;
-        if self.estimated_s <= max_seconds {
-            return Ok(());
-        }
-        Err(GlareError::invalid(
-            "max-seconds",
-            max_seconds,
-            format!(
-                "a budget ≥ the estimate {:.1} s ({}); cheaper: {}",
-                self.estimated_s,
-                self.basis,
-                self.cheaper.join("; ")
-            ),
-        ))
-    }
-
-    /// The estimate in seconds after [`CostEstimate::check_budget`] against `max_seconds` (when
-    /// given).
-    pub fn checked(&self, max_seconds: Option<f64>) -> Result<f64> {
-        if let Some(budget) = max_seconds {
-            self.check_budget(budget)?;
-        }
-        Ok(self.estimated_s)
-    }
-
-    /// The line to print before starting, when the run is long.
-    pub fn announcement(&self) -> Option<String> {
-        crate::progress::announcement(self.estimated_s)
-    }
-}
+pub use crate::progress::CostEstimate;
 
 /// The cost of [`super::run_study`]: the Mie and Debye coefficients once, then per panel the
 /// total image and one image per imaged order at the first quadrature rule (panels run in

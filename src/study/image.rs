@@ -550,22 +550,25 @@ pub struct ImageEstimate {
 }
 
 impl ImageEstimate {
+    /// The estimate as every command's budget check takes it, with the cheaper choices.
+    pub fn cost(&self) -> crate::progress::CostEstimate {
+        crate::progress::CostEstimate {
+            estimated_s: self.estimated_s,
+            basis: format!(
+                "{} images of {} angles × {} terms",
+                self.images, self.quadrature_points, self.terms
+            ),
+            cheaper: vec![
+                "a smaller aperture (cost ∝ half-aperture × x), fewer --orders, a looser \
+                 --tolerance, fewer --max-wavelengths, or GO (glare orders --model go)"
+                    .into(),
+            ],
+        }
+    }
+
     /// Refuses an estimate above `max_seconds`, naming the cheaper choices.
     pub fn check_budget(&self, max_seconds: f64) -> Result<()> {
-        crate::error::require_positive("max-seconds", max_seconds)?;
-        if self.estimated_s <= max_seconds {
-            return Ok(());
-        }
-        Err(GlareError::invalid(
-            "max-seconds",
-            max_seconds,
-            format!(
-                "a budget ≥ the estimate {:.1} s ({} images of {} angles × {} terms); cheaper: \
-                 a smaller aperture (cost ∝ half-aperture × x), fewer --orders, a looser \
-                 --tolerance, fewer --max-wavelengths, or GO (glare orders --model go)",
-                self.estimated_s, self.images, self.quadrature_points, self.terms
-            ),
-        ))
+        self.cost().check_budget(max_seconds)
     }
 }
 
