@@ -162,9 +162,22 @@ pub fn points_to_run(sweep: &Sweep, dir: &Path, options: RunOptions) -> Result<V
     } else {
         BTreeMap::new()
     };
-    Ok((0..sweep.points.len())
-        .filter(|i| options.shard.is_none_or(|s| s.contains(*i)) && !done.contains_key(i))
-        .collect())
+    Ok(not_done(&shard_points(sweep, options.shard), &done))
+}
+
+/// The indices of `sweep`'s points in `shard` (all of them without one).
+fn shard_points(sweep: &Sweep, shard: Option<Shard>) -> Vec<usize> {
+    (0..sweep.points.len())
+        .filter(|i| shard.is_none_or(|s| s.contains(*i)))
+        .collect()
+}
+
+/// The points of `mine` not yet in `done`.
+fn not_done(mine: &[usize], done: &BTreeMap<usize, String>) -> Vec<usize> {
+    mine.iter()
+        .copied()
+        .filter(|i| !done.contains_key(i))
+        .collect()
 }
 
 /// Runs `sweep` into `dir`, counting the points still to compute to `progress` (one unit per point).
@@ -205,14 +218,8 @@ pub fn run_sweep(
     }
     let text = serde_json::to_string_pretty(&description).map_err(json_err)?;
     write_atomic(&desc_path, text.as_bytes())?;
-    let mine: Vec<usize> = (0..sweep.points.len())
-        .filter(|i| options.shard.is_none_or(|s| s.contains(*i)))
-        .collect();
-    let todo: Vec<usize> = mine
-        .iter()
-        .copied()
-        .filter(|i| !done.contains_key(i))
-        .collect();
+    let mine = shard_points(sweep, options.shard);
+    let todo = not_done(&mine, &done);
     let file = std::fs::OpenOptions::new()
         .create(true)
         .append(true)

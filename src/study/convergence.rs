@@ -364,10 +364,8 @@ pub fn image_convergence_estimate(request: &ImageConvergenceRequest) -> Result<C
     let (adaptive, fine_points) = points_at(1e-10)?;
     let (_, default_points) = points_at(setup.tolerance)?;
     let (_, study_points) = points_at(1e-8)?;
-    let sweep_points: usize = panel_sweep(adaptive)
-        .iter()
-        .map(|p| p * setup.panel_order)
-        .sum();
+    let sweep = panel_sweep(adaptive);
+    let sweep_points: usize = sweep.iter().map(|p| p * setup.panel_order).sum();
     let threads = rayon::current_num_threads().max(1) as f64;
     let terms = mie::wiscombe_terms(x);
     let mie_images = |points: usize| COSTS.series_seconds(Model::Mie, terms, points, threads);
@@ -382,7 +380,7 @@ pub fn image_convergence_estimate(request: &ImageConvergenceRequest) -> Result<C
         basis: format!(
             "{} quadrature runs, {orders} Debye orders and {wavelengths} wavelengths, images of \
              {study_points}…{} angles × {terms} terms; hierarchy::COSTS on {threads} threads",
-            panel_sweep(adaptive).len() + 3,
+            sweep.len() + 3,
             2 * fine_points
         ),
         cheaper: vec![
